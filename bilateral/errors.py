@@ -1,0 +1,48 @@
+"""Every exception that ``bilateral`` raises on purpose.
+
+Bad input raises a subclass of :class:`ValueError` or :class:`TypeError` whose message names the
+field, the value and what was expected, in one line. A simulation that fails numerically raises
+:class:`SimulationDiverged`, which carries what was computed before the failure.
+"""
+
+from __future__ import annotations
+
+
+class BilateralError(Exception):
+    """Base of every exception raised on purpose by ``bilateral``."""
+
+
+class ParameterError(BilateralError, ValueError):
+    """A parameter has a wrong value, shape or is not finite."""
+
+
+class ParameterTypeError(BilateralError, TypeError):
+    """A parameter has a wrong type."""
+
+
+class SingularConfigurationError(ParameterError):
+    """A task-space quantity was asked for at or near a kinematic singularity."""
+
+
+class ScenarioError(ParameterError):
+    """A scenario file, name or override is invalid; the message names the field."""
+
+
+class SimulationDiverged(BilateralError, RuntimeError):
+    """The simulation stopped on a numerical failure.
+
+    Attributes
+    ----------
+    trace : bilateral.Trace
+        Every logged row up to the last good state, marked ``status = "diverged"``.
+    time : float
+        Simulated time of the failure [s].
+    cause : str
+        What went wrong, in words.
+    """
+
+    def __init__(self, message: str, trace=None, time: float = float("nan"), cause: str = ""):
+        super().__init__(message)
+        self.trace = trace
+        self.time = time
+        self.cause = cause

@@ -28,7 +28,7 @@ test: venv
 
 ## The slow checks, kept out of `make test`; CI runs them too.
 test-slow: venv
-	$(BIN)/python -m pytest -q -m slow -n 2
+	$(BIN)/python -m pytest -q -m slow -n 2 || [ $$? -eq 5 ]
 
 test-all: test test-slow
 

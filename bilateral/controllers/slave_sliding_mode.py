@@ -1,0 +1,171 @@
+"""The slave's sliding-mode impedance controller, the paper's eqs. (6)-(8).
+
+Target impedance of the tracking error ``e_s = x_s - x_m`` (eq. 6)::
+
+    M_ds edd_s + B_ds ed_s + K_ds e_s = -f_e
+
+Sliding variable (eq. 7), integrated by forward Euler at the control rate::
+
+    S = ed_s + integral M_ds^-1 (B_ds ed_s + K_ds e_s + f_e) dt
+
+On ``S = 0`` the slave obeys eq. (6). The control follows from ``Sdot = -K_g sign(S)`` on the
+nominal model (the paper notes derive it and say how it departs from the print)::
+
+    u   = a_m - M_ds^-1 (B_ds ed_s + K_ds e_s + f_e) - K_g sw(S)
+    f_s = Mhat_s u + Chat_s xd_s + f_e = Y_x(q_s, qd_s, xd_s, u) theta_nom + f_e
+
+with ``a_m`` the master's commanded acceleration received over the channel, and
+``sw = sign`` (as printed) or ``sw(S) = sat(S / phi)`` (boundary layer of width ``phi``).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+from numba import njit
+
+from ..errors import ParameterError
+from ..robots.planar3r_kernels import N_THETA
+from ..robots.task_space_kernels import task_regressor_into
+from ..validation import as_array, as_choice, as_matrix3
+
+SWITCHINGS = ("sign", "saturation")
+
+_MD, _BD, _KD, _MDI = 0, 9, 18, 27
+_KG = 36
+_SW, _PHI = 39, 40
+_THETA = 41
+_KIN = 47
+N_PARAMS = 50
+
+
+@dataclass(frozen=True)
+class SlidingModeImpedance:
+    """Parameters of the slave's sliding-mode impedance controller.
+
+    Parameters
+    ----------
+    M_d, B_d, K_d : float, array-like (3,) or (3, 3)
+        Target inertia [kg], damping [N s/m], stiffness [N/m] of the tracking error;
+        symmetric positive definite.
+    k_g : float or array-like, shape (3,)
+        Switching gain ``K_g = diag(k_g)`` [m/s^2], > 0.
+    switching : {"sign", "saturation"}
+        ``sign(S)`` as printed, or ``sat(S / phi)``.
+    phi : float
+        Boundary-layer width [m/s], > 0 (used by ``"saturation"``).
+    theta : array-like, shape (6,)
+        The slave's nominal base parameters [kg m^2] (the controller's model).
+    lengths : array-like, shape (3,)
+        Link lengths [m].
+    """
+
+    M_d: object
+    B_d: object
+    K_d: object
+    theta: object
+    lengths: object
+    k_g: object = 1.0
+    switching: str = "sign"
+    phi: float = 0.05
+    packed: np.ndarray = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self):
+        p = np.zeros(N_PARAMS)
+        md = as_matrix3("M_d", self.M_d, spd=True)
+        p[_MD:_MD + 9] = md.ravel()
+        p[_BD:_BD + 9] = as_matrix3("B_d", self.B_d, spd=True).ravel()
+        p[_KD:_KD + 9] = as_matrix3("K_d", self.K_d, spd=True).ravel()
+        p[_MDI:_MDI + 9] = np.linalg.inv(md).ravel()
+        kg = np.asarray(self.k_g, dtype=object)
+        kg = (as_array("k_g", self.k_g, ()) * np.ones(3) if kg.ndim == 0
+              else as_array("k_g", self.k_g, (3,)))
+        if np.any(kg <= 0):
+            raise ParameterError(f"k_g: expected values > 0, got {kg.tolist()}")
+        p[_KG:_KG + 3] = kg
+        p[_SW] = SWITCHINGS.index(as_choice("switching", self.switching, SWITCHINGS))
+        phi = float(as_array("phi", self.phi, ()))
+        if phi <= 0:
+            raise ParameterError(f"phi: expected a value > 0, got {phi}")
+        p[_PHI] = phi
+        p[_THETA:_THETA + 6] = as_array("theta", self.theta, (N_THETA,))
+        p[_KIN:_KIN + 3] = as_array("lengths", self.lengths, (3,))
+        object.__setattr__(self, "packed", p)
+
+    def initial_state(self) -> np.ndarray:
+        """Controller state at ``t = 0``: the integral of eq. (7) starts at zero."""
+        from .layout import N_SLAVE_STATE
+
+        return np.zeros(N_SLAVE_STATE)
+
+
+@njit(cache=True)
+def _mv(p, off, x, i):
+    return p[off + 3 * i] * x[0] + p[off + 3 * i + 1] * x[1] + p[off + 3 * i + 2] * x[2]
+
+
+@njit(cache=True)
+def switch_function(s, switching, phi):
+    """``sign(s)`` (switching 0) or ``sat(s / phi)`` (switching 1)."""
+    if switching == 0:
+        if s > 0.0:
+            return 1.0
+        if s < 0.0:
+            return -1.0
+        return 0.0
+    z = s / phi
+    if z > 1.0:
+        return 1.0
+    if z < -1.0:
+        return -1.0
+    return z
+
+
+@njit(cache=True)
+def sliding_mode_step(t, state, inputs, p, dt, out):
+    """One control tick of the slave: writes ``f_s``, ``S`` into ``out``, updates ``state``.
+
+    ``state``: ``[0:3]`` the integral of eq. (7) [m/s].
+    """
+    xs = inputs[0:3]
+    xds = inputs[3:6]
+    q = inputs[6:9]
+    qd = inputs[9:12]
+    fe = inputs[12:15]
+    xm = inputs[15:18]
+    xdm = inputs[18:21]
+    am = inputs[21:24]
+    e = np.empty(3)
+    ed = np.empty(3)
+    tmp = np.empty(3)
+    w = np.empty(3)
+    u = np.empty(3)
+    for i in range(3):
+        e[i] = xs[i] - xm[i]
+        ed[i] = xds[i] - xdm[i]
+    for i in range(3):
+        tmp[i] = _mv(p, _BD, ed, i) + _mv(p, _KD, e, i) + fe[i]
+    for i in range(3):
+        w[i] = _mv(p, _MDI, tmp, i)
+    sw_mode = int(p[_SW])
+    phi = p[_PHI]
+    for i in range(3):
+        s = ed[i] + state[i]
+        out[3 + i] = s
+        u[i] = am[i] - w[i] - p[_KG + i] * switch_function(s, sw_mode, phi)
+    J = np.empty((3, 3))
+    Ji = np.empty((3, 3))
+    Jd = np.empty((3, 3))
+    qd_r = np.empty(3)
+    qdd_r = np.empty(3)
+    yq = np.empty((3, N_THETA))
+    Y = np.empty((3, N_THETA))
+    task_regressor_into(q, qd, xds, u, p[_KIN:_KIN + 3], J, Ji, Jd, qd_r, qdd_r, tmp, yq, Y)
+    for i in range(3):
+        acc = 0.0
+        for k in range(N_THETA):
+            acc += Y[i, k] * p[_THETA + k]
+        out[i] = acc + fe[i]
+    for i in range(3):
+        state[i] += dt * w[i]

@@ -1,0 +1,481 @@
+"""Scenarios: typed, validated descriptions of one simulation, loaded from TOML.
+
+A scenario is a TOML file (see ``docs/scenarios.md``) or the name of a built-in one
+(``bilateral list``). :func:`load_scenario` reads it, applies ``key=value`` overrides, and
+validates everything once; an invalid scenario raises :class:`~bilateral.errors.ScenarioError`
+with one line naming the field, the value and what was expected.
+"""
+
+from __future__ import annotations
+
+import difflib
+import hashlib
+import json
+import math
+import tomllib
+from importlib import resources
+from pathlib import Path
+from typing import Literal, Union
+
+import numpy as np
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
+
+from .errors import ParameterError, ScenarioError
+from .validation import as_matrix3
+
+Vector3 = tuple[float, float, float]
+Matrix = Union[float, list[float], list[list[float]]]
+VectorOrScalar = Union[float, list[float]]
+
+
+def _strip(exc: ParameterError) -> str:
+    return str(exc).split(": ", 1)[-1]
+
+
+def _spd(value):
+    try:
+        as_matrix3("value", value, spd=True)
+    except ParameterError as exc:
+        raise ValueError(_strip(exc)) from None
+    return value
+
+
+def _vec3_or_scalar(value):
+    arr = np.asarray(value, dtype=float)
+    if arr.ndim > 1 or (arr.ndim == 1 and arr.shape != (3,)):
+        raise ValueError(f"expected a number or a list of 3, got shape {arr.shape}")
+    if not np.all(np.isfinite(arr)):
+        raise ValueError(f"expected finite values, got {value}")
+    return value
+
+
+def _finite(value):
+    arr = np.asarray(value, dtype=float)
+    if not np.all(np.isfinite(arr)):
+        raise ValueError(f"expected finite values, got {value}")
+    return value
+
+
+class _Spec(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True, populate_by_name=True)
+
+
+class ArmSpec(_Spec):
+    """One arm: the nominal model the controllers know, and how the true plant differs."""
+
+    masses: Vector3 = (1.0, 1.0, 1.0)
+    lengths: Vector3 = (0.8, 0.8, 0.3)
+    link_model: Literal["rod", "point"] = "rod"
+    home: Vector3 = (0.3, 1.4, -0.9)
+    q0: Vector3 | None = None
+    qd0: Vector3 = (0.0, 0.0, 0.0)
+    mass_error: float = 0.0
+    true_masses: Vector3 | None = None
+    true_link_model: Literal["rod", "point"] | None = None
+
+    @field_validator("masses", "lengths", "true_masses")
+    @classmethod
+    def _positive(cls, v):
+        if v is not None:
+            _finite(v)
+            if any(x <= 0 for x in v):
+                raise ValueError(f"expected values > 0, got {list(v)}")
+        return v
+
+    @field_validator("home", "q0", "qd0")
+    @classmethod
+    def _finite3(cls, v):
+        return v if v is None else _finite(v)
+
+    @field_validator("mass_error")
+    @classmethod
+    def _mass_error(cls, v):
+        if not math.isfinite(v) or v <= -1.0:
+            raise ValueError(f"expected a finite value > -1 (true masses = masses (1 + "
+                             f"mass_error)), got {v}")
+        return v
+
+
+class SimulationSpec(_Spec):
+    """Time grid and integrator."""
+
+    duration: float = 20.0
+    dt: float = 1e-3
+    substeps: int = 1
+    log_every: int = 1
+    max_joint_speed: float = 100.0
+
+    @field_validator("duration", "dt", "max_joint_speed")
+    @classmethod
+    def _positive(cls, v):
+        if not math.isfinite(v) or v <= 0:
+            raise ValueError(f"expected a finite value > 0, got {v}")
+        return v
+
+    @field_validator("substeps", "log_every")
+    @classmethod
+    def _count(cls, v):
+        if v < 1:
+            raise ValueError(f"expected an integer >= 1, got {v}")
+        return v
+
+    @model_validator(mode="after")
+    def _grid(self):
+        n = self.duration / self.dt
+        if abs(n - round(n)) > 1e-6 * max(1.0, n) or round(n) < 1:
+            raise ValueError(f"duration: expected a whole number (>= 1) of control periods dt = "
+                             f"{self.dt}, got duration/dt = {n:.6g}")
+        return self
+
+    @property
+    def n_steps(self) -> int:
+        """Number of control ticks."""
+        return int(round(self.duration / self.dt))
+
+
+class Alpha0Spec(_Spec):
+    """Operator's active force ``alpha_0(t) = amplitude sin(frequency t + phase) + bias``."""
+
+    amplitude: VectorOrScalar = 1.0
+    frequency: VectorOrScalar = 1.0
+    phase: VectorOrScalar = 0.0
+    bias: VectorOrScalar = 0.0
+
+    _v = field_validator("amplitude", "frequency", "phase", "bias")(
+        classmethod(lambda cls, v: _vec3_or_scalar(v)))
+
+
+class InteractionSpec(_Spec):
+    """Operator ``f_h = alpha_0(t) - alpha_m r_m`` and environment ``f_e = alpha_s r_s``."""
+
+    lam: Matrix = Field(1.0, alias="lambda")
+    alpha_m: float = 2.0
+    alpha_s: float = 1.0
+    alpha_0: Alpha0Spec = Alpha0Spec()
+
+    _l = field_validator("lam")(classmethod(lambda cls, v: _spd(v)))
+
+    @field_validator("alpha_m")
+    @classmethod
+    def _alpha_m(cls, v):
+        if not math.isfinite(v) or v < 0:
+            raise ValueError(f"expected a finite value >= 0, got {v}")
+        return v
+
+    @field_validator("alpha_s")
+    @classmethod
+    def _alpha_s(cls, v):
+        if not math.isfinite(v):
+            raise ValueError(f"expected a finite value, got {v}")
+        return v
+
+
+class MasterSpec(_Spec):
+    """The master's impedance controller (``bilateral.controllers.master_impedance``)."""
+
+    M_d: Matrix = 1.0
+    B_d: Matrix = 10.0
+    K_d: Matrix = 4.0
+    adaptation: Literal["off", "paper", "reference"] = "paper"
+    gamma: Union[float, list[float], list[list[float]]] = 1.0
+    theta0: list[float] | None = None
+    projection: bool = True
+    theta_min: list[float] | None = None
+    theta_max: list[float] | None = None
+    lambda_r: Matrix = 10.0
+    k_d: Matrix = 10.0
+
+    _m = field_validator("M_d", "B_d", "K_d", "lambda_r", "k_d")(
+        classmethod(lambda cls, v: _spd(v)))
+    _f = field_validator("gamma", "theta0", "theta_min", "theta_max")(
+        classmethod(lambda cls, v: v if v is None else _finite(v)))
+
+
+class SlaveSpec(_Spec):
+    """The slave's sliding-mode impedance controller (``...slave_sliding_mode``)."""
+
+    M_d: Matrix = 1.0
+    B_d: Matrix = 20.0
+    K_d: Matrix = 20.0
+    k_g: VectorOrScalar = 1.0
+    switching: Literal["sign", "saturation"] = "sign"
+    phi: float = 0.05
+
+    _m = field_validator("M_d", "B_d", "K_d")(classmethod(lambda cls, v: _spd(v)))
+
+    @field_validator("k_g")
+    @classmethod
+    def _kg(cls, v):
+        _vec3_or_scalar(v)
+        if np.any(np.asarray(v, dtype=float) <= 0):
+            raise ValueError(f"expected values > 0, got {v}")
+        return v
+
+    @field_validator("phi")
+    @classmethod
+    def _phi(cls, v):
+        if not math.isfinite(v) or v <= 0:
+            raise ValueError(f"expected a finite value > 0, got {v}")
+        return v
+
+
+CONTROLLER_KINDS = ("proposed",)
+
+
+class ControllersSpec(_Spec):
+    """Which controller pair runs, and its parameters."""
+
+    kind: Literal["proposed"] = "proposed"
+    master: MasterSpec = MasterSpec()
+    slave: SlaveSpec = SlaveSpec()
+
+
+class ChannelSpec(_Spec):
+    """The communication channel; ``delay`` [s] in each direction, a multiple of ``dt``."""
+
+    kind: Literal["ideal", "delay"] = "ideal"
+    delay: float = 0.0
+
+    @field_validator("delay")
+    @classmethod
+    def _delay(cls, v):
+        if not math.isfinite(v) or v < 0:
+            raise ValueError(f"expected a finite value >= 0, got {v}")
+        return v
+
+
+PLOTS = ("position", "error", "velocity", "force")
+
+
+class Scenario(_Spec):
+    """A complete, validated simulation description (SI units throughout)."""
+
+    name: str = "custom"
+    description: str = ""
+    seed: int = 0
+    figure: str = ""
+    simulation: SimulationSpec = SimulationSpec()
+    master: ArmSpec = ArmSpec()
+    slave: ArmSpec = ArmSpec()
+    interaction: InteractionSpec = InteractionSpec()
+    controllers: ControllersSpec = ControllersSpec()
+    channel: ChannelSpec = ChannelSpec()
+    plots: list[Literal["position", "error", "velocity", "force"]] = ["position", "error",
+                                                                       "velocity", "force"]
+
+    @model_validator(mode="after")
+    def _consistent(self):
+        d = self.channel.delay / self.simulation.dt
+        if abs(d - round(d)) > 1e-6 * max(1.0, d):
+            raise ValueError(f"channel.delay: expected a whole number of control periods dt = "
+                             f"{self.simulation.dt}, got delay/dt = {d:.6g}")
+        if self.channel.kind == "ideal" and self.channel.delay != 0:
+            raise ValueError(f"channel.delay: expected 0 for kind = 'ideal', got "
+                             f"{self.channel.delay} (use kind = 'delay')")
+        for side in ("master", "slave"):
+            arm = getattr(self, side)
+            for key in ("home", "q0"):
+                q = getattr(arm, key)
+                if q is not None and abs(math.sin(q[1])) < 0.02:
+                    raise ValueError(
+                        f"{side}.{key}: configuration is singular (|sin q2| = "
+                        f"{abs(math.sin(q[1])):.3g} < 0.02), got {list(q)}; expected an elbow "
+                        "bent away from 0 and pi")
+        return self
+
+    # ------------------------------------------------------------------ helpers
+    def resolved(self) -> dict:
+        """Every field, defaults included, as plain JSON-compatible data."""
+        return self.model_dump(mode="json", by_alias=True)
+
+    def sha256(self) -> str:
+        """SHA-256 of the resolved scenario (canonical JSON)."""
+        text = json.dumps(self.resolved(), sort_keys=True, separators=(",", ":"))
+        return hashlib.sha256(text.encode()).hexdigest()
+
+    def to_toml(self) -> str:
+        """The resolved scenario as TOML text that loads back to the same scenario."""
+        return dumps_toml(self.resolved())
+
+    def replace(self, **overrides) -> "Scenario":
+        """A copy with dotted-key overrides, validated (``replace(**{"simulation.dt": 1e-4})``)."""
+        data = self.resolved()
+        for key, value in overrides.items():
+            _set_dotted(data, key, value)
+        return validate_scenario(data)
+
+
+# ------------------------------------------------------------------ TOML writing
+
+
+def _toml_value(v) -> str:
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, (int, float)):
+        return repr(float(v)) if isinstance(v, float) else str(v)
+    if isinstance(v, str):
+        return json.dumps(v)
+    if isinstance(v, (list, tuple)):
+        return "[" + ", ".join(_toml_value(x) for x in v) + "]"
+    raise TypeError(f"cannot write {type(v).__name__} to TOML")
+
+
+def dumps_toml(data: dict, prefix: str = "") -> str:
+    """Minimal TOML writer for nested dicts of scalars and lists (``None`` values are skipped)."""
+    lines, tables = [], []
+    for key, value in data.items():
+        if value is None:
+            continue
+        if isinstance(value, dict):
+            tables.append((key, value))
+        else:
+            lines.append(f"{key} = {_toml_value(value)}")
+    out = "\n".join(lines)
+    for key, value in tables:
+        name = f"{prefix}.{key}" if prefix else key
+        body = dumps_toml(value, name)
+        out += f"\n\n[{name}]\n{body}" if body and not body.startswith("\n\n[") else (
+            f"\n\n[{name}]{body}")
+    return out.strip("\n") + ("\n" if not prefix else "")
+
+
+# ------------------------------------------------------------------ loading
+
+
+def builtin_names() -> list[str]:
+    """Names of the scenarios shipped with the package."""
+    files = resources.files("bilateral.scenarios")
+    return sorted(p.name[:-5] for p in files.iterdir() if p.name.endswith(".toml"))
+
+
+def _read_source(name_or_path) -> tuple[dict, str]:
+    path = Path(str(name_or_path))
+    if path.suffix == ".toml" or path.exists():
+        if not path.is_file():
+            raise ScenarioError(f"scenario: file {str(path)!r} does not exist; expected a TOML "
+                                f"file or one of {', '.join(builtin_names())}")
+        text = path.read_text(encoding="utf-8")
+        default_name = path.stem
+    else:
+        names = builtin_names()
+        if str(name_or_path) not in names:
+            close = difflib.get_close_matches(str(name_or_path), names, n=1)
+            hint = f" (did you mean {close[0]!r}?)" if close else ""
+            raise ScenarioError(f"scenario: unknown name {str(name_or_path)!r}{hint}; expected a "
+                                f"TOML file or one of {', '.join(names)}")
+        text = (resources.files("bilateral.scenarios") / f"{name_or_path}.toml").read_text(
+            encoding="utf-8")
+        default_name = str(name_or_path)
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise ScenarioError(f"scenario: TOML syntax error in {str(name_or_path)!r}: {exc}") from None
+    data.setdefault("name", default_name)
+    return data, default_name
+
+
+def _parse_override_value(text: str):
+    try:
+        return tomllib.loads(f"v = {text}")["v"]
+    except tomllib.TOMLDecodeError:
+        return text
+
+
+def _set_dotted(data: dict, key: str, value) -> None:
+    parts = key.split(".")
+    if not all(parts):
+        raise ScenarioError(f"--set {key}: expected a dotted key such as simulation.dt")
+    node = data
+    for part in parts[:-1]:
+        child = node.get(part)
+        if child is None:
+            child = node[part] = {}
+        if not isinstance(child, dict):
+            raise ScenarioError(f"--set {key}: {part!r} is a value, not a table")
+        node = child
+    node[parts[-1]] = value
+
+
+def parse_overrides(items) -> dict:
+    """``["a.b=1", ...]`` (or a dict) as a dict of dotted keys to values."""
+    if items is None:
+        return {}
+    if isinstance(items, dict):
+        return dict(items)
+    out = {}
+    for item in items:
+        if "=" not in item:
+            raise ScenarioError(f"--set {item}: expected key=value, for example simulation.dt=1e-4")
+        key, text = item.split("=", 1)
+        out[key.strip()] = _parse_override_value(text.strip())
+    return out
+
+
+def _model_for(loc) -> type[BaseModel] | None:
+    model: type[BaseModel] | None = Scenario
+    for part in loc:
+        if model is None or not isinstance(part, str):
+            return None
+        field = model.model_fields.get(part) or next(
+            (f for f in model.model_fields.values() if f.alias == part), None)
+        if field is None:
+            return None
+        ann = field.annotation
+        model = ann if isinstance(ann, type) and issubclass(ann, BaseModel) else None
+    return model
+
+
+def _format_error(err: dict) -> str:
+    loc = [p for p in err["loc"] if not (isinstance(p, str) and p.startswith(("function-",
+                                                                               "literal[")))]
+    path = ".".join(str(p) for p in loc) or "scenario"
+    kind = err["type"]
+    value = err.get("input")
+    if kind == "extra_forbidden":
+        parent = _model_for(loc[:-1])
+        valid = []
+        if parent is not None:
+            valid = [f.alias or n for n, f in parent.model_fields.items()]
+        close = difflib.get_close_matches(str(loc[-1]), valid, n=1, cutoff=0.5)
+        hint = f" (did you mean {'.'.join(map(str, loc[:-1] + [close[0]]))!r}?)" if close else ""
+        return f"{path}: unknown key{hint}; expected one of {', '.join(valid)}"
+    msg = err["msg"]
+    if msg.startswith("Value error, "):
+        msg = msg[len("Value error, "):]
+        if msg.split(": ", 1)[0] in ("duration", "channel.delay") or ": " in msg.split(" ")[0]:
+            return msg
+        return f"{path}: {msg}"
+    shown = json.dumps(value) if isinstance(value, (int, float, str, list, bool)) else repr(value)
+    if len(shown) > 60:
+        shown = shown[:57] + "..."
+    return f"{path}: {msg[0].lower() + msg[1:]}, got {shown}"
+
+
+def validate_scenario(data: dict) -> Scenario:
+    """Validate a scenario given as nested dicts; raise :class:`ScenarioError` on the first
+    problem, with one line naming the field."""
+    try:
+        return Scenario.model_validate(data)
+    except ValidationError as exc:
+        raise ScenarioError(_format_error(exc.errors()[0])) from None
+
+
+def load_scenario(name_or_path, overrides=None) -> Scenario:
+    """Load a built-in scenario by name or a TOML file, apply overrides, validate.
+
+    Parameters
+    ----------
+    name_or_path : str or Path
+        A built-in name (``bilateral.scenario.builtin_names()``) or a ``.toml`` file.
+    overrides : dict or list of str, optional
+        Dotted keys to values (``{"simulation.dt": 1e-4}``) or ``["simulation.dt=1e-4"]``.
+
+    Raises
+    ------
+    ScenarioError
+        Unknown name, missing file, TOML syntax error, unknown key, wrong type or value.
+    """
+    data, _ = _read_source(name_or_path)
+    for key, value in parse_overrides(overrides).items():
+        _set_dotted(data, key, value)
+    return validate_scenario(data)

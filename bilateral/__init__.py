@@ -1,0 +1,46 @@
+"""bilateral: simulate, analyse and compare controllers for bilateral teleoperation.
+
+>>> import bilateral
+>>> trace = bilateral.simulate(bilateral.load_scenario("paper-fig4"))
+>>> bilateral.compute_metrics(trace)["status"]
+'ok'
+"""
+
+from importlib.metadata import PackageNotFoundError, version
+
+try:
+    __version__ = version("bilateral-teleop")
+except PackageNotFoundError:  # pragma: no cover - running from a source tree
+    __version__ = "0.0.0+unknown"
+
+from .errors import (  # noqa: E402
+    BilateralError,
+    ParameterError,
+    ParameterTypeError,
+    ScenarioError,
+    SimulationDiverged,
+    SingularConfigurationError,
+)
+from .metrics import compute_metrics  # noqa: E402
+from .robots import Planar3R  # noqa: E402
+from .scenario import Scenario, builtin_names, load_scenario  # noqa: E402
+from .simulate import simulate  # noqa: E402
+from .trace import Trace, read_trace_csv  # noqa: E402
+
+__all__ = [
+    "__version__",
+    "BilateralError",
+    "ParameterError",
+    "ParameterTypeError",
+    "Planar3R",
+    "Scenario",
+    "ScenarioError",
+    "SimulationDiverged",
+    "SingularConfigurationError",
+    "Trace",
+    "builtin_names",
+    "compute_metrics",
+    "load_scenario",
+    "read_trace_csv",
+    "simulate",
+]

@@ -24,7 +24,7 @@ from .mjcf import ROTATION_GRAM, planar3r_mjcf
 
 N_STATES = 200
 POINT_IZZ = 1e-3  # Stand-in Izz of the point links in MuJoCo [kg m^2]; removed exactly below.
-TOL_DYN = 1e-10  # M [kg m^2] and bias [N m]: float64 roundoff is ~1e-14 here (measured 7e-15).
+TOL_DYN = 1e-10  # M [kg m^2] and bias [N m]: roundoff of O(1..100) terms (measured <= 3.4e-13).
 
 
 def _model(arm: Planar3R, timestep: float = 1e-3) -> mujoco.MjModel:

@@ -1,0 +1,1 @@
+"""The ``bilateral`` command line (see ``bilateral --help``)."""

@@ -1,0 +1,80 @@
+"""Entry point of the ``bilateral`` command: parse, dispatch to a subcommand, map errors to
+exit statuses.
+
+Exit status: 0 ok, 1 a check failed (``bilateral check``), 2 bad input (one line naming the
+field), 3 the simulation failed numerically.
+
+Each subcommand lives in its own module of this package with two functions,
+``register(subparsers)`` (adds its parser and sets ``func``) and the ``func`` it sets, which
+returns the exit status. Add a module to :data:`SUBCOMMANDS` to add a subcommand.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+
+from ..errors import BilateralError, ParameterError, ParameterTypeError, SimulationDiverged
+
+EXIT_OK = 0
+EXIT_CHECK_FAILED = 1
+EXIT_BAD_INPUT = 2
+EXIT_DIVERGED = 3
+
+SUBCOMMANDS = ["list_cmd", "run", "reproduce", "check", "design", "compare", "batch"]
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message):  # one line and status 2, like every other bad input
+        self.exit(EXIT_BAD_INPUT, f"bilateral: error: {message}\n")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    from .. import __version__
+
+    parser = _Parser(prog="bilateral", description="Simulate, analyse and compare bilateral "
+                     "teleoperation controllers.")
+    parser.add_argument("--version", action="version", version=f"bilateral {__version__}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+    for name in SUBCOMMANDS:
+        try:
+            module = importlib.import_module(f"{__package__}.{name}")
+        except ModuleNotFoundError as exc:
+            if exc.name == f"{__package__}.{name}":
+                continue
+            raise
+        module.register(sub)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Run the command line on ``argv``; returns the exit status (never raises for bad input)."""
+    parser = build_parser()
+    try:
+        args = parser.parse_args(argv)
+    except SystemExit as exc:
+        return int(exc.code or 0)
+    if not getattr(args, "func", None):
+        parser.print_help()
+        return EXIT_BAD_INPUT
+    try:
+        return int(args.func(args))
+    except SimulationDiverged as exc:
+        print(f"bilateral: simulation failed: {exc}", file=sys.stderr)
+        return EXIT_DIVERGED
+    except (ParameterError, ParameterTypeError, BilateralError) as exc:
+        print(f"bilateral: error: {exc}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except OSError as exc:
+        print(f"bilateral: error: {exc.strerror or exc}: {exc.filename or ''}".rstrip(": "),
+              file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except KeyboardInterrupt:
+        print("bilateral: interrupted; no partial result was left looking complete",
+              file=sys.stderr)
+        return 130
+
+
+def entry() -> None:  # console script
+    sys.exit(main())

@@ -157,7 +157,7 @@ def test_mdot_minus_2c_is_skew_in_joint_space(arm, make_states):
         tol = _joint_fd_tol(arm, q, qd)
         assert residual <= tol, (q, qd, residual, tol)
         worst = max(worst, residual / tol)
-    # Measured: the residual uses at most ~70 % of the bound (it is the FD error, not a bug).
+    # Measured: the residual uses at most 56 % of the bound (it is the FD error, not a bug).
     assert worst < 1.0
 
 
@@ -182,13 +182,16 @@ def _task_check(arm, q, qd, c_x):
 
     For the central difference D(h) = Mdot_x + c h^2 + O(h^4), so D(2h) - D(h) = 3 c h^2 and
     the error of D(h) is |D(2h) - D(h)| / 3 (Richardson). The residual is at most twice that;
-    the tolerance 2 |D(2h) - D(h)| leaves a factor 3 margin, plus the roundoff of M_x / h.
-    (M_x grows like 1/sin^2 q2, so no fixed absolute tolerance fits both ends of the sample.)
+    the tolerance 2 |D(2h) - D(h)| leaves a factor 3 margin. Roundoff: M_x = J^-T M J^-1
+    carries ~cond(J) eps relative error, divided by 2h in the difference; 10 eps cond(J) |M_x| / h
+    bounds it with margin. (M_x grows like 1/sin^2 q2, so no fixed absolute tolerance fits both
+    ends of the sample.)
     """
     d1 = _mdot(arm.task_mass_matrix, q, qd, H)
     d2 = _mdot(arm.task_mass_matrix, q, qd, 2 * H)
     s = d1 - 2.0 * c_x
-    tol = 2.0 * np.abs(d2 - d1).max() + 20.0 * EPS * np.abs(arm.task_mass_matrix(q)).max() / H
+    roundoff = 10.0 * EPS * np.linalg.cond(arm.jacobian(q)) * np.abs(arm.task_mass_matrix(q)).max()
+    tol = 2.0 * np.abs(d2 - d1).max() + roundoff / H
     return np.abs(s + s.T).max(), tol, np.abs(d1).max()
 
 
@@ -199,17 +202,16 @@ def test_mdot_minus_2c_is_skew_in_task_space(arm, make_states):
     for q, qd in make_states(rng, N_STATES, min_sin_q2=TASK_MIN_SIN + 1e-4):
         residual, tol, scale = _task_check(arm, q, qd, arm.task_coriolis_matrix(q, qd))
         assert residual <= tol, (q, qd, residual, tol)
-        assert residual <= 1e-6 * max(scale, 1.0)  # and small against Mdot_x itself
+        # And small against Mdot_x itself: O(h^2 qd^2) relative, measured <= 1.7e-7.
+        assert residual <= 1e-6 * max(scale, 1.0)
 
 
-def test_task_skewness_rejects_a_coriolis_without_the_jdot_term():
+def test_task_skewness_rejects_a_coriolis_without_the_jdot_term(make_states):
     """``J^-T C J^-1`` alone (dropping ``- M_x Jdot J^-1``) is not skew-consistent."""
     arm = Planar3R()
     rng = np.random.default_rng(24)
     failures = 0
-    for q, qd in [s for s in (
-        (rng.uniform(-math.pi, math.pi, 3), rng.uniform(-3, 3, 3)) for _ in range(40)
-    ) if abs(math.sin(s[0][1])) >= 0.2][:20]:
+    for q, qd in make_states(rng, 20, min_sin_q2=0.2):
         ji = np.linalg.inv(arm.jacobian(q))
         naive = ji.T @ arm.coriolis_matrix(q, qd) @ ji
         residual, tol, _ = _task_check(arm, q, qd, naive)

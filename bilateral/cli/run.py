@@ -1,0 +1,46 @@
+"""``bilateral run NAME_OR_FILE [--out DIR] [--set key=value ...]``: simulate one scenario."""
+
+from __future__ import annotations
+
+import sys
+
+
+def register(sub) -> None:
+    p = sub.add_parser("run", help="simulate one scenario and write its results")
+    p.add_argument("scenario", help="built-in name (see `bilateral list`) or a .toml file")
+    p.add_argument("--out", default=None, help="results folder (default: results/<name>)")
+    p.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
+                   help="override a scenario value, e.g. --set simulation.dt=5e-4")
+    p.add_argument("--no-figures", action="store_true", help="skip the PNG figures")
+    p.add_argument("--force", action="store_true",
+                   help="overwrite a results folder that holds another scenario's result")
+    p.add_argument("--resolved", action="store_true",
+                   help="print the fully resolved scenario (TOML) and exit without running")
+    p.set_defaults(func=run)
+
+
+def run(args) -> int:
+    from ..run_outputs import write_run
+    from ..scenario import load_scenario
+    from ..simulate import simulate
+
+    scenario = load_scenario(args.scenario, args.overrides)
+    if args.resolved:
+        sys.stdout.write(scenario.to_toml())
+        return 0
+    out = args.out or f"results/{scenario.name}"
+    from ..results import prepare_out_dir
+
+    prepare_out_dir(out, scenario, force=args.force)  # refuse early, before simulating
+    trace = simulate(scenario)
+    metrics = write_run(out, trace, figures=not args.no_figures, force=True)
+    if trace.status != "ok":
+        print(f"bilateral: simulation failed at t = {trace.t_fail:.6g} s: {trace.cause}; "
+              f"last good state q_m = {[round(float(v), 6) for v in trace.last_state[0:3]]}, "
+              f"q_s = {[round(float(v), 6) for v in trace.last_state[6:9]]}; partial results in {out} "
+              "(metrics.json: status diverged)", file=sys.stderr)
+        return 3
+    e = metrics["rms_position_error"]
+    print(f"{scenario.name}: ok, {metrics['steps']} steps, rms position error "
+          f"[{e[0]:.3g}, {e[1]:.3g}, {e[2]:.3g}], results in {out}")
+    return 0

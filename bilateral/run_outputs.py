@@ -1,0 +1,53 @@
+"""What ``bilateral run`` writes: ``trace.csv``, ``scenario.toml``, figures, ``metrics.json``."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from .metrics import compute_metrics, provenance
+from .results import atomic_write_json, atomic_write_text, prepare_out_dir, save_figure
+from .trace import Trace
+
+
+def extra_columns(trace: Trace) -> dict:
+    """Columns computed from a trace after the run: the storage functions ``V``, ``V_s``."""
+    try:
+        from .stability.storage import storage_columns
+    except ImportError:  # the stability module is optional for writing a trace
+        return {}
+    return storage_columns(trace, trace.scenario)
+
+
+def trace_with_extras(trace: Trace) -> Trace:
+    """The trace with :func:`extra_columns` appended."""
+    extras = extra_columns(trace)
+    if not extras:
+        return trace
+    cols = list(trace.columns) + list(extras)
+    data = np.column_stack([trace.data] + [np.asarray(v, float) for v in extras.values()])
+    return Trace(data, trace.status, trace.cause, trace.t_fail, trace.last_state,
+                 trace.scenario, trace.wall_time_s, cols)
+
+
+def write_run(out, trace: Trace, *, figures: bool = True, force: bool = False) -> dict:
+    """Write every output of one run into ``out``; ``metrics.json`` last. Returns the metrics."""
+    from .plots import PLOTTERS
+
+    scenario = trace.scenario
+    out = prepare_out_dir(out, scenario, force=force)
+    full = trace_with_extras(trace)
+    atomic_write_text(Path(out) / "scenario.toml", scenario.to_toml())
+    atomic_write_text(Path(out) / "trace.csv", full.csv_text())
+    written = ["scenario.toml", "trace.csv"]
+    if figures and trace.n_rows > 1:
+        for kind in scenario.plots:
+            fig, _ = PLOTTERS[kind](trace)
+            save_figure(fig, Path(out) / f"{kind}.png")
+            written.append(f"{kind}.png")
+    metrics = compute_metrics(trace)
+    metrics["files"] = written
+    metrics["provenance"] = provenance(scenario)
+    atomic_write_json(Path(out) / "metrics.json", metrics)
+    return metrics

@@ -74,7 +74,7 @@ def test_jacobian_dot_matches_central_differences_along_the_motion(arm, make_sta
 # ------------------------------------------------------------------------ inverse kinematics
 
 # acos has condition 1/|sin q2|: with |sin q2| >= 0.05 the roundoff of c2 (~1e-15) becomes
-# ~2e-14 in q2, and ~1e-13 through atan2 in q1, q3 (measured 3e-14); 1e-10 rad is a wide margin
+# ~2e-14 in q2 and q1, q3 (measured <= 9e-15 over the four arms); 1e-10 rad is a wide margin
 # that a wrong branch or formula (errors of O(0.1) rad) cannot meet.
 IK_TOL = 1e-10
 
@@ -108,8 +108,8 @@ def test_inverse_kinematics_of_the_paper_home_pose():
 
 # ------------------------------------------------------------------------------- regressors
 
-# Y theta and M qdd + C qd are sums of ~20 products of O(1..100) terms: roundoff ~1e-13
-# absolute (measured 3e-14); 1e-12 relative to the size of the terms.
+# Y theta and M qdd + C qd are sums of ~20 products of O(1..100) terms: roundoff of a few eps
+# relative to the size of the terms (measured <= 3e-15); tolerance 1e-12 relative.
 REL = 1e-12
 
 
@@ -153,7 +153,8 @@ def test_task_regressor_gives_task_inverse_dynamics(arm, make_states):
         a, v = rng.uniform(-5, 5, 3), rng.uniform(-2, 2, 3)
         mx, cx = arm.task_mass_matrix(q), arm.task_coriolis_matrix(q, qd)
         xd = arm.joint_to_task_velocity(q, qd)
-        # Both sides go through J^-1 (cond(J) <= ~30 here): 1e-11 relative to the terms.
+        # Both sides go through J^-1 (cond(J) up to 120 in this sample), so a few eps cond(J)
+        # relative to the terms (measured <= 6e-15); tolerance 1e-11 relative.
         np.testing.assert_allclose(
             arm.task_regressor(q, qd, a) @ arm.theta,
             mx @ a + cx @ xd,
@@ -193,8 +194,8 @@ def test_task_forward_dynamics_satisfies_task_equation_of_motion(arm, make_state
         xdd = arm.task_forward_dynamics(q, qd, f)
         mx, cx = arm.task_mass_matrix(q), arm.task_coriolis_matrix(q, qd)
         xd = arm.joint_to_task_velocity(q, qd)
-        # Goes through J^-T, M^-1 and J^-1 (cond(J)^2 cond(M) up to ~1e6 here), then
-        # multiplies back: residual up to ~1e-10 relative to the terms (measured 2e-12).
+        # Goes through J^-T, M^-1 and J and back through M_x, C_x: the residual is a few eps
+        # times cond(J)^2 cond(M) at worst (~1e-9 relative); measured <= 2.2e-14.
         np.testing.assert_allclose(
             mx @ xdd + cx @ xd, f, rtol=0, atol=1e-9 * _scale(mx @ xdd, cx @ xd, f)
         )
@@ -227,4 +228,6 @@ def test_with_masses_changes_only_the_masses():
     arm = Planar3R(lengths=(0.7, 0.5, 0.2), link_model="point", home=(0.1, -1.0, 0.4))
     heavy = arm.with_masses((2.0, 3.0, 4.0))
     assert heavy == Planar3R((2.0, 3.0, 4.0), (0.7, 0.5, 0.2), "point", (0.1, -1.0, 0.4))
-    np.testing.assert_array_equal(heavy.theta, Planar3R((2, 3, 4), arm.lengths, "point", arm.home).theta)
+    np.testing.assert_array_equal(
+        heavy.theta, Planar3R((2, 3, 4), arm.lengths, "point", arm.home).theta
+    )

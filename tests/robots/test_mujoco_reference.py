@@ -115,7 +115,7 @@ def test_joint_angles_forward_kinematics_and_jacobian_match_mujoco():
         )
         worst = max(worst, err)
         assert data.site_xpos[0, 2] == 0.0  # The motion stays in the plane.
-    # Sums of three O(1) products of sines and cosines: roundoff ~1e-16 (measured 4e-16).
+    # Sums of three O(1) products of sines and cosines: roundoff ~1e-16 (measured 9e-16).
     assert worst < 1e-12
 
 

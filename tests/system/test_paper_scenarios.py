@@ -45,7 +45,7 @@ def _impedance_error(law, **extra):
 def test_reference_adaptation_beats_no_adaptation_under_30_percent_uncertainty():
     off = _impedance_error("off")
     ref = _impedance_error("reference")
-    # measured: off 0.0244 N, reference 0.0039 N (the feedback K_D does most of it)
+    # measured: off 0.0241 N, reference 0.0038 N (the feedback K_D does most of it)
     assert ref < 0.5 * off
     # the adaptation itself helps: frozen estimates leave a larger error than adapted ones,
     # at a faster adaptation rate (Gamma^-1 = 100)
@@ -57,7 +57,7 @@ def test_reference_adaptation_beats_no_adaptation_under_30_percent_uncertainty()
 def test_printed_law_drifts():
     """What the printed law does: driven by r_m = xd_m + lambda x_m, which never vanishes under
     a sinusoidal operator, its estimates drift and the master's impedance error grows past that
-    of no adaptation (measured 0.060 vs 0.024 N at gamma = 10, 0.72 N at gamma = 0.01)."""
+    of no adaptation (measured 0.060 vs 0.024 N at gamma = 10, 1.20 N at gamma = 0.01)."""
     off = _impedance_error("off")
     assert _impedance_error("paper") > 1.5 * off
     assert _impedance_error("paper", **{"controllers.master.gamma": 0.01}) > 10 * off

@@ -28,6 +28,6 @@ def test_slave_tracks_the_delayed_master():
     # the zero-order-hold error (measured 2e-6 m against 2.8e-3 m, with exact models and f_e = 0,
     # where eq. (6) makes
     # e_s decay to zero).
-    assert against_delayed < 0.1 * against_now
+    assert against_delayed < 0.01 * against_now
     # the first d ticks the slave sees the initial master packet (the master at rest at home)
     np.testing.assert_allclose(tr["S"][0], 0.0, atol=1e-12)

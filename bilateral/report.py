@@ -93,6 +93,20 @@ def reproduce(out, force: bool = False) -> dict:
         lines += [f"### {caption}", "", f"![{caption}]({fig_name})", "",
                   f"Scenario `{name}`: parameters in [`{name}/scenario.toml`]({name}/scenario.toml),"
                   f" full trace in [`{name}/trace.csv`]({name}/trace.csv).", ""]
+    lines += ["## Parameters", "",
+              "| scenario | mass error (m, s) | lambda | alpha_m | alpha_s | alpha_0 | "
+              "M_dm, B_dm, K_dm | adaptation, gamma | M_ds, B_ds, K_ds | k_g, switching | dt [s] |",
+              "|---|---|---|---|---|---|---|---|---|---|---|"]
+    for name, *_ in rows:
+        s = traces[name].scenario
+        i, cm, cs = s.interaction, s.controllers.master, s.controllers.slave
+        a0 = i.alpha_0
+        lines.append(
+            f"| {name} | {s.master.mass_error:g}, {s.slave.mass_error:g} | {i.lam} | "
+            f"{i.alpha_m:g} | {i.alpha_s:g} | {a0.amplitude} sin({a0.frequency} t) | "
+            f"{cm.M_d}, {cm.B_d}, {cm.K_d} | {cm.adaptation}, {cm.gamma} | "
+            f"{cs.M_d}, {cs.B_d}, {cs.K_d} | {cs.k_g}, {cs.switching} | {s.simulation.dt:g} |")
+    lines += ["", "Every value of every scenario: `<scenario>/scenario.toml`.", ""]
     lines += ["## Metrics", "",
               "| scenario | status | RMS e_s (x, y, phi) | RMS ‖e_s‖ xy [m] | max ‖e_s‖ xy [m] "
               "| RMS f_h - f_e | chattering [N/s] | bounded? |",

@@ -168,18 +168,20 @@ def _torques(arm: Planar3R, n: int, dt: float, phase: float) -> np.ndarray:
 ROLLOUT_ARMS = [a for a in ARMS if a[1].link_model == "rod"][:3]
 
 
+@pytest.mark.parametrize("dt", [1e-3, 1e-2])
 @pytest.mark.parametrize("name,arm", ROLLOUT_ARMS, ids=[name for name, _ in ROLLOUT_ARMS])
-def test_open_loop_rollout_matches_mujoco_rk4(name, arm):
+def test_open_loop_rollout_matches_mujoco_rk4(name, arm, dt):
     """2 s under the same zero-order-hold torques: ``rollout`` and MuJoCo's RK4 agree to 1e-9.
 
     Both integrate the same ODE with the classic 4-stage RK4 at the same step, so their
     truncation errors are identical and cancel; only roundoff differs (~1e-16 per step), which
-    2000 steps and the trajectory's sensitivity amplify to ~1e-13 (measured <= 4.6e-14 over
-    the three arms, with joint speeds up to 22 rad/s). The result therefore does not depend on ``dt``; 1 ms keeps the test fast (1e-4 gives
-    the same agreement). A wrong ``M`` or ``C`` at the 1e-10 level would show up here, and so
-    would an integrator that is not classic RK4 or holds the torque differently.
+    the steps and the trajectory's sensitivity amplify to ~1e-13 (measured <= 2.9e-13 over the
+    three arms, with joint speeds up to 22 rad/s). So the agreement does not depend on ``dt``
+    and no small step is needed. The two steps make the test sharp: RK4's own truncation error
+    (vs 20 substeps) is 1e-9 .. 5e-8 at 1 ms and 1e-5 .. 5e-4 at 10 ms, so a different scheme,
+    torque hold or dynamics could not agree to 1e-9 at 10 ms.
     """
-    dt, duration = 1e-3, 2.0
+    duration = 2.0
     n = int(round(duration / dt))
     rng = np.random.default_rng(3)
     q0 = arm.home + rng.uniform(-0.3, 0.3, 3)

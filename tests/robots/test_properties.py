@@ -58,7 +58,8 @@ def _grid():
     """2-degree grid over (q2, q3), plus the exact task-space boundary |sin q2| = 0.1."""
     g = np.linspace(-math.pi, math.pi, 180, endpoint=False)
     b = math.asin(TASK_MIN_SIN)
-    q2_task = np.concatenate([g[np.abs(np.sin(g)) >= TASK_MIN_SIN], [b, -b, math.pi - b, b - math.pi]])
+    boundary = [b, -b, math.pi - b, b - math.pi]
+    q2_task = np.concatenate([g[np.abs(np.sin(g)) >= TASK_MIN_SIN], boundary])
     return g, q2_task
 
 

@@ -24,6 +24,9 @@ def as_array(name: str, value, shape: tuple[int, ...]) -> np.ndarray:
     if isinstance(value, (str, bytes, dict)):
         raise ParameterTypeError(f"{name}: expected numbers of shape {shape}, got {_short(value)}")
     try:
+        if any(v is None or isinstance(v, (str, bytes))
+               for v in np.asarray(value, dtype=object).ravel()):
+            raise TypeError
         arr = np.array(value, dtype=float)
     except (TypeError, ValueError):
         raise ParameterTypeError(
@@ -71,8 +74,20 @@ def as_matrix3(name: str, value, *, spd: bool = False, symmetric: bool = False) 
     return mat
 
 
+def as_count(name: str, value, minimum: int = 1) -> int:
+    """``value`` as an ``int >= minimum`` (bools and non-integral numbers are rejected)."""
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer, float, np.floating)):
+        raise ParameterTypeError(f"{name}: expected an integer >= {minimum}, got {_short(value)}")
+    if not np.isfinite(value) or int(value) != value or value < minimum:
+        raise ParameterError(f"{name}: expected an integer >= {minimum}, got {_short(value)}")
+    return int(value)
+
+
 def as_choice(name: str, value, choices: tuple[str, ...]) -> str:
     """``value`` if it is one of ``choices``."""
-    if not isinstance(value, str) or value not in choices:
+    if not isinstance(value, str):
+        raise ParameterTypeError(f"{name}: expected one of {', '.join(choices)}; got "
+                                 f"{_short(value)}")
+    if value not in choices:
         raise ParameterError(f"{name}: expected one of {', '.join(choices)}; got {_short(value)}")
     return value

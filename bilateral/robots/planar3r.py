@@ -80,7 +80,7 @@ class Planar3R:
         if abs(math.sin(home[1])) < SINGULARITY_TOL:
             raise SingularConfigurationError(
                 f"home: configuration is singular (|sin q2| = {abs(math.sin(home[1])):.3g} < "
-                f"{SINGULARITY_TOL}), got q = {tuple(home)}; expected an elbow bent away from 0, pi"
+                f"{SINGULARITY_TOL}), got q = {tuple(float(v) for v in home)}; expected an elbow bent away from 0, pi"
             )
         object.__setattr__(self, "x_home", _k.forward_kinematics(home, lengths))
 
@@ -108,7 +108,7 @@ class Planar3R:
         s2 = abs(math.sin(q[1]))
         if s2 < SINGULARITY_TOL:
             raise SingularConfigurationError(
-                f"{what}: configuration is singular at q = {tuple(np.round(q, 6))} "
+                f"{what}: configuration is singular at q = {tuple(round(float(v), 6) for v in q)} "
                 f"(|sin q2| = {s2:.3g} < {SINGULARITY_TOL})"
             )
 
@@ -149,7 +149,7 @@ class Planar3R:
         c2 = (wx * wx + wy * wy - l1 * l1 - l2 * l2) / (2.0 * l1 * l2)
         if abs(c2) > 1.0 + 1e-12:
             raise ParameterError(
-                f"pose: {tuple(pose)} is out of reach (wrist at distance "
+                f"pose: {tuple(float(v) for v in pose)} is out of reach (wrist at distance "
                 f"{math.hypot(wx, wy):.6g} m, expected between {abs(l1 - l2):.6g} and "
                 f"{l1 + l2:.6g} m)"
             )

@@ -5,7 +5,8 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from ..validation import as_array, as_positive
+from ..errors import ParameterError, ParameterTypeError
+from ..validation import as_array, as_count, as_positive
 from .planar3r_kernels import forward_dynamics_into
 
 
@@ -76,15 +77,16 @@ def rollout(arm, q0, qd0, tau, dt: float, substeps: int = 1) -> np.ndarray:
     """
     q0 = as_array("q0", q0, (3,))
     qd0 = as_array("qd0", qd0, (3,))
-    tau = np.asarray(tau, dtype=float)
-    if tau.ndim != 2 or tau.shape[1] != 3:
-        from ..errors import ParameterError
-
-        raise ParameterError(f"tau: expected shape (n_steps, 3), got shape {tau.shape}")
-    tau = as_array("tau", tau, tau.shape)
+    try:
+        if isinstance(tau, (str, bytes)):
+            raise TypeError
+        shape = np.array(tau, dtype=float).shape
+    except (TypeError, ValueError):
+        raise ParameterTypeError(f"tau: expected numbers of shape (n_steps, 3), got "
+                                 f"{str(tau)[:60]!r}") from None
+    if len(shape) != 2 or shape[1] != 3:
+        raise ParameterError(f"tau: expected shape (n_steps, 3), got shape {shape}")
+    tau = as_array("tau", tau, shape)
     dt = as_positive("dt", dt)
-    if int(substeps) != substeps or substeps < 1:
-        from ..errors import ParameterError
-
-        raise ParameterError(f"substeps: expected an integer >= 1, got {substeps!r}")
-    return _rk4_rollout(q0, qd0, np.ascontiguousarray(tau), dt, int(substeps), arm.theta)
+    substeps = as_count("substeps", substeps)
+    return _rk4_rollout(q0, qd0, np.ascontiguousarray(tau), dt, substeps, arm.theta)

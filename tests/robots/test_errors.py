@@ -84,9 +84,15 @@ def test_non_numbers_at_construction(field, bad):
         Planar3R(**{field: bad})
 
 
-@pytest.mark.parametrize("bad", ["Rod", "rods", "", None, 3])
+@pytest.mark.parametrize("bad", ["Rod", "rods", ""])
 def test_bad_link_model(bad):
     with pytest.raises(ParameterError, match=r"^link_model: expected one of rod, point; got "):
+        Planar3R(link_model=bad)
+
+
+@pytest.mark.parametrize("bad", [None, 3])
+def test_link_model_of_wrong_type(bad):
+    with pytest.raises(ParameterTypeError, match=r"^link_model: expected one of rod, point; got "):
         Planar3R(link_model=bad)
 
 
@@ -308,12 +314,10 @@ def test_rollout_rejects_bad_initial_state(field):
         rollout(ARM, kwargs["q0"], kwargs["qd0"], TAU, 1e-3)
 
 
-# Known gaps in the boundary checks (reported; strict, so a fix makes these fail until the
-# marker is removed). Each raises a bare built-in instead of an error from bilateral.errors.
+# Boundary checks of types: each must raise an error from bilateral.errors, never a bare
+# built-in from deep inside.
 
 
-@pytest.mark.xfail(strict=True, raises=(ValueError, TypeError, OverflowError),
-                   reason="rollout calls int(substeps) before validating it")
 @pytest.mark.parametrize("substeps", ["a", None, math.nan, math.inf])
 def test_rollout_rejects_non_numeric_substeps(substeps):
     pattern = r"^substeps: expected an integer >= 1"
@@ -321,16 +325,12 @@ def test_rollout_rejects_non_numeric_substeps(substeps):
         rollout(ARM, Q, QD, TAU, 1e-3, substeps=substeps)
 
 
-@pytest.mark.xfail(strict=True, raises=ValueError,
-                   reason="rollout calls np.asarray(tau, dtype=float) before validating it")
 @pytest.mark.parametrize("tau", ["abc", [[1.0, 2.0, 3.0], [1.0, 2.0]]])
 def test_rollout_rejects_non_numeric_tau(tau):
     with pytest.raises(ParameterTypeError, match=r"^tau: expected numbers"):
         rollout(ARM, Q, QD, tau, 1e-3)
 
 
-@pytest.mark.xfail(strict=True, raises=ParameterError,
-                   reason="validation.as_array turns None into NaN and reports 'expected finite'")
 def test_none_is_a_type_error():
     with pytest.raises(ParameterTypeError, match=r"^masses: expected numbers of shape \(3,\)"):
         Planar3R(masses=(1.0, None, 1.0))

@@ -1,0 +1,83 @@
+"""``bilateral design --alpha-m A --alpha-s A --lambda L --delta D --uncertainty E --out F.toml``.
+
+Finds impedance and switching gains that satisfy every Section IV condition with margin, trading
+the ultimate bound against the tracking error (``--weight``), and writes a runnable scenario.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+from .main import EXIT_OK
+
+
+def _number(text: str) -> float:
+    import argparse
+
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
+    if not math.isfinite(value):
+        raise argparse.ArgumentTypeError(f"expected a finite number, got {text!r}")
+    return value
+
+
+def register(sub) -> None:
+    p = sub.add_parser("design", help="find gains that satisfy the paper's stability conditions")
+    p.add_argument("--alpha-m", type=_number, required=True, help="operator's gain alpha_m [N s/m]")
+    p.add_argument("--alpha-s", type=_number, required=True,
+                   help="environment's gain alpha_s [N s/m] (< 0: non-passive)")
+    p.add_argument("--lambda", dest="lam", type=_number, default=1.0,
+                   help="lambda of r = xd + lambda x [1/s] (default 1)")
+    p.add_argument("--delta", type=_number, default=0.5,
+                   help="the paper's 0 < delta < 1 of the ultimate bound (default 0.5)")
+    p.add_argument("--uncertainty", type=_number, default=0.3,
+                   help="relative mass uncertainty the switching gain covers (default 0.3)")
+    p.add_argument("--alpha-0", dest="alpha_0", type=_number, default=1.0,
+                   help="amplitude A of the operator's force A sin(w t) on each axis [N] "
+                        "(default 1; 0: passive operator)")
+    p.add_argument("--frequency", type=_number, default=1.0, help="w [rad/s] (default 1)")
+    p.add_argument("--weight", type=_number, default=0.5,
+                   help="0: smallest ultimate bound, 1: smallest tracking error (default 0.5)")
+    p.add_argument("--margin", type=_number, default=0.1,
+                   help="relative margin of every condition (default 0.1)")
+    p.add_argument("--base", default="paper-fig4",
+                   help="scenario that supplies arms, simulation and adaptation "
+                        "(default paper-fig4)")
+    p.add_argument("--name", default=None, help="name of the written scenario (default: the "
+                   "file's stem)")
+    p.add_argument("--out", required=True, help="the scenario file to write (.toml)")
+    p.add_argument("--force", action="store_true", help="overwrite --out if it exists")
+    p.set_defaults(func=run)
+
+
+def run(args) -> int:
+    from ..errors import ParameterError
+    from ..results import atomic_write_text
+    from ..stability.design import design_gains, design_toml, pareto_lines
+    from ..stability.table import verdict_line
+
+    out = Path(args.out)
+    if out.suffix != ".toml":
+        raise ParameterError(f"--out: expected a file name ending in .toml, got {str(out)!r}")
+    if out.exists() and not args.force:
+        raise ParameterError(f"--out: {str(out)!r} exists; expected a new file or --force")
+    design = design_gains(args.alpha_m, args.alpha_s, args.lam, args.delta, args.uncertainty,
+                          args.alpha_0, args.frequency, args.weight, args.margin,
+                          base=args.base, name=args.name or out.stem)
+    atomic_write_text(out, design_toml(design))
+    c, a = design.chosen, design.analysis
+    g = c.gains
+    print(f"Searched {design.n_candidates} gain sets, {design.n_feasible} satisfy every "
+          f"condition with margin {design.margin:g}. The trade-off (Pareto front):")
+    print("\n".join(pareto_lines(design)))
+    print(f"Chosen (weight {design.weight:g}): M_dm = {g.M_dm[0, 0]:.6g}, B_dm = "
+          f"{g.B_dm[0, 0]:.6g}, K_dm = {g.K_dm[0, 0]:.6g}, M_ds = {g.M_ds[0, 0]:.6g}, B_ds = "
+          f"{g.B_ds[0, 0]:.6g}, K_ds = {g.K_ds[0, 0]:.6g}, k_g = {design.k_g} m/s^2")
+    print(f"Ultimate bound ||x_bar|| <= {a.bounds.ultimate:.4g} (paper's printed bound "
+          f"{a.bounds.paper:.4g}), ideal-loop tracking peak ||e_s|| = {c.tracking:.4g} m")
+    print(f"Check with the +/- {design.uncertainty:g} mass box: {verdict_line(a)}")
+    print(f"Wrote {out}; check it with `bilateral check {out}`.")
+    return EXIT_OK

@@ -1,0 +1,42 @@
+"""Section IV of the paper: stability conditions, ultimate bound, storage function, gain design.
+
+>>> from bilateral import load_scenario
+>>> from bilateral.stability import analyse_scenario
+>>> analyse_scenario(load_scenario("paper-fig4")).holds
+True
+"""
+
+from .conditions import (
+    Analysis,
+    Bounds,
+    Condition,
+    StabilityGains,
+    analyse_scenario,
+    check_scenario,
+    evaluate,
+)
+from .sliding import SignalBounds, SlidingReport, signal_envelope, sliding_along_trace, \
+    sliding_condition
+from .storage import BoundCheck, StorageTrace, decrease_check, measure_bound, storage_along, \
+    storage_columns
+
+__all__ = [
+    "Analysis",
+    "BoundCheck",
+    "Bounds",
+    "Condition",
+    "SignalBounds",
+    "SlidingReport",
+    "StabilityGains",
+    "StorageTrace",
+    "analyse_scenario",
+    "check_scenario",
+    "decrease_check",
+    "evaluate",
+    "measure_bound",
+    "signal_envelope",
+    "sliding_along_trace",
+    "sliding_condition",
+    "storage_along",
+    "storage_columns",
+]

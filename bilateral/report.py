@@ -102,7 +102,7 @@ def reproduce(out, force: bool = False) -> dict:
         i, cm, cs = s.interaction, s.controllers.master, s.controllers.slave
         a0 = i.alpha_0
         lines.append(
-            f"| {name} | {s.master.mass_error:g}, {s.slave.mass_error:g} | {i.lam} | "
+            f"| {name} | {s.master.mass_error}, {s.slave.mass_error} | {i.lam} | "
             f"{i.alpha_m:g} | {i.alpha_s:g} | {a0.amplitude} sin({a0.frequency} t) | "
             f"{cm.M_d}, {cm.B_d}, {cm.K_d} | {cm.adaptation}, {cm.gamma} | "
             f"{cs.M_d}, {cs.B_d}, {cs.K_d} | {cs.k_g}, {cs.switching} | {s.simulation.dt:g} |")

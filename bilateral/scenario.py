@@ -18,7 +18,15 @@ from pathlib import Path
 from typing import Literal, Union
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
+from pydantic import (
+    BaseModel,
+    ConfigDict,
+    Field,
+    ValidationError,
+    field_validator,
+    model_serializer,
+    model_validator,
+)
 
 from .errors import ParameterError, ScenarioError
 from .validation import as_matrix3
@@ -219,15 +227,186 @@ class SlaveSpec(_Spec):
         return v
 
 
-CONTROLLER_KINDS = ("proposed",)
+CONTROLLER_KINDS = ("proposed", "model-based", "position-position", "position-force",
+                    "four-channel")
+"""Names accepted by ``[controllers] kind`` (see ``docs/baselines.md``)."""
+
+Compensation = Literal["none", "coriolis", "inverse-dynamics"]
+
+
+def _nonnegative3(value):
+    _vec3_or_scalar(value)
+    if np.any(np.asarray(value, dtype=float) < 0):
+        raise ValueError(f"expected values >= 0, got {value}")
+    return value
+
+
+class PositionPositionSpec(_Spec):
+    """``[controllers.position_position]``: symmetric PD coupling
+    (``bilateral.controllers.position_position``).
+
+    ``kp`` coupling stiffness [N/m], ``kd`` coupling damping [N s/m] (scalar, diagonal or 3x3,
+    SPD); ``b_m``, ``b_s`` local damping of each arm [N s/m] (>= 0); ``compensation`` how the
+    nominal model is used; ``M_n`` apparent inertia under ``"inverse-dynamics"`` [kg]. The
+    defaults give the tracking error ``M_n edd + 2 kd ed + 2 kp e = 0`` a natural frequency of
+    10 rad/s and damping ratio 1, and the master the damping of the proposed master's target
+    impedance (``B_d = 10``), without which the paper's active operator drives it into its
+    singularity.
+    """
+
+    kp: Matrix = 50.0
+    kd: Matrix = 10.0
+    b_m: VectorOrScalar = 10.0
+    b_s: VectorOrScalar = 0.0
+    compensation: Compensation = "inverse-dynamics"
+    M_n: Matrix = 1.0
+
+    _m = field_validator("kp", "kd", "M_n")(classmethod(lambda cls, v: _spd(v)))
+    _b = field_validator("b_m", "b_s")(classmethod(lambda cls, v: _nonnegative3(v)))
+
+
+class PositionForceSpec(_Spec):
+    """``[controllers.position_force]``: position servo slave, force-reflecting master
+    (``bilateral.controllers.position_force``).
+
+    ``kp`` [N/m], ``kd`` [N s/m] the slave's PD gains (SPD); ``k_f`` force scaling [-] (the
+    master applies ``-k_f f_e``); ``b_m`` the master's local damping [N s/m] (>= 0);
+    ``compensation``, ``M_n`` [kg] as for position-position (slave only). The defaults give the
+    slave's servo ``M_n edd + kd ed + kp e = 0`` 10 rad/s and damping ratio 1, and the master
+    the proposed master's damping ``B_d = 10`` (as for position-position).
+    """
+
+    kp: Matrix = 100.0
+    kd: Matrix = 20.0
+    k_f: float = 1.0
+    b_m: VectorOrScalar = 10.0
+    compensation: Compensation = "inverse-dynamics"
+    M_n: Matrix = 1.0
+
+    _m = field_validator("kp", "kd", "M_n")(classmethod(lambda cls, v: _spd(v)))
+    _b = field_validator("b_m")(classmethod(lambda cls, v: _nonnegative3(v)))
+    _f = field_validator("k_f")(classmethod(lambda cls, v: _finite(v)))
+
+
+class FourChannelSpec(_Spec):
+    """``[controllers.four_channel]``: Lawrence's four-channel architecture, transparency-optimal
+    (``bilateral.controllers.four_channel``).
+
+    ``K_m``, ``B_m`` and ``K_s``, ``B_s``: the local position controllers
+    ``C_m = B_m + K_m / s``, ``C_s = B_s + K_s / s`` [N/m], [N s/m] (SPD); ``M_n`` apparent
+    inertia of both linearised arms [kg]; ``c5``, ``c6`` local force feedback [-] (>= -1, not
+    both -1), with ``C_3 = 1 + c5``, ``C_2 = 1 + c6``. Defaults: Lawrence's ``C_2 = C_3 = 1``
+    and an error mode ``2 M_n edd + 40 ed + 200 e = 0`` (10 rad/s, damping ratio 1).
+    """
+
+    K_m: Matrix = 100.0
+    B_m: Matrix = 20.0
+    K_s: Matrix = 100.0
+    B_s: Matrix = 20.0
+    M_n: Matrix = 1.0
+    c5: float = 0.0
+    c6: float = 0.0
+
+    _m = field_validator("K_m", "B_m", "K_s", "B_s", "M_n")(classmethod(lambda cls, v: _spd(v)))
+
+    @field_validator("c5", "c6")
+    @classmethod
+    def _c(cls, v):
+        if not math.isfinite(v) or v < -1.0:
+            raise ValueError(f"expected a finite value >= -1, got {v}")
+        return v
+
+    @model_validator(mode="after")
+    def _not_both(self):
+        if self.c5 == -1.0 and self.c6 == -1.0:
+            raise ValueError("c5, c6: expected at most one of them = -1 (with both, no force "
+                             "reaches either arm), got c5 = c6 = -1")
+        return self
+
+
+_IMPEDANCE_TARGETS = ("M_d", "B_d", "K_d")
+# which tables (and which of their keys; None: all) each kind reads
+_CONTROLLER_USES = {
+    "proposed": {"master": None, "slave": None},
+    "model-based": {"master": _IMPEDANCE_TARGETS, "slave": _IMPEDANCE_TARGETS},
+    "position-position": {"position_position": None},
+    "position-force": {"position_force": None},
+    "four-channel": {"four_channel": None},
+}
+_CONTROLLER_TABLES = ("master", "slave", "position_position", "position_force", "four_channel")
+
+
+def _takes(kind: str) -> str:
+    parts = []
+    for table, keys in _CONTROLLER_USES[kind].items():
+        parts.append(f"[controllers.{table}]" if keys is None
+                     else f"{', '.join(keys)} of [controllers.{table}]")
+    return " and ".join(parts)
 
 
 class ControllersSpec(_Spec):
-    """Which controller pair runs, and its parameters."""
+    """Which controller pair runs, and its parameters.
 
-    kind: Literal["proposed"] = "proposed"
+    ``kind`` is one of :data:`CONTROLLER_KINDS`. Each kind reads its own tables: ``"proposed"``
+    ``[controllers.master]`` and ``[controllers.slave]``; ``"model-based"`` only the impedance
+    targets ``M_d``, ``B_d``, ``K_d`` of those two tables (the same targets as the proposed pair,
+    by construction); the others ``[controllers.position_position]``,
+    ``[controllers.position_force]``, ``[controllers.four_channel]``. A parameter given for a
+    table the selected kind does not read is an error, and the resolved scenario
+    (:meth:`Scenario.resolved`, ``scenario.toml``) holds only what the selected kind reads.
+    """
+
+    kind: Literal["proposed", "model-based", "position-position", "position-force",
+                  "four-channel"] = "proposed"
     master: MasterSpec = MasterSpec()
     slave: SlaveSpec = SlaveSpec()
+    position_position: PositionPositionSpec = PositionPositionSpec()
+    position_force: PositionForceSpec = PositionForceSpec()
+    four_channel: FourChannelSpec = FourChannelSpec()
+
+    @staticmethod
+    def reads(kind: str) -> dict:
+        """The tables ``kind`` reads, each mapped to the tuple of keys it reads (``None``: all).
+
+        >>> ControllersSpec.reads("model-based")["master"]
+        ('M_d', 'B_d', 'K_d')
+        """
+        if kind not in _CONTROLLER_USES:
+            raise ScenarioError(f"controllers.kind: unknown controller {kind!r}; expected one of "
+                                f"{', '.join(CONTROLLER_KINDS)}")
+        return dict(_CONTROLLER_USES[kind])
+
+    @model_validator(mode="after")
+    def _only_selected(self):
+        uses = _CONTROLLER_USES[self.kind]
+        for table in _CONTROLLER_TABLES:
+            if table not in self.model_fields_set:
+                continue
+            given = getattr(self, table).model_fields_set
+            allowed = uses.get(table, frozenset())
+            if allowed is None:
+                continue
+            bad = sorted(given - set(allowed))
+            if bad:
+                owners = [k for k, u in _CONTROLLER_USES.items()
+                          if table in u and (u[table] is None or bad[0] in u[table])]
+                raise ValueError(
+                    f"{table}.{bad[0]} is given, but kind = {self.kind!r} does not use it; "
+                    f"{self.kind!r} takes {_takes(self.kind)}; remove it or set kind = "
+                    f"{' or '.join(repr(o) for o in owners)} (`bilateral compare` runs other "
+                    "kinds on a scenario written for one)")
+        return self
+
+    @model_serializer(mode="wrap")
+    def _dump_selected(self, handler):
+        data = handler(self)
+        uses = _CONTROLLER_USES[self.kind]
+        for table in _CONTROLLER_TABLES:
+            if table not in uses:
+                data.pop(table, None)
+            elif uses[table] is not None and isinstance(data.get(table), dict):
+                data[table] = {k: v for k, v in data[table].items() if k in uses[table]}
+        return data
 
 
 class ChannelSpec(_Spec):

@@ -6,8 +6,23 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .dispatch import MASTER_IMPEDANCE, SLAVE_SLIDING_MODE
+from .dispatch import (
+    MASTER_FOUR_CHANNEL,
+    MASTER_IMPEDANCE,
+    MASTER_MODEL_BASED,
+    MASTER_POSITION_FORCE,
+    MASTER_POSITION_POSITION,
+    SLAVE_FOUR_CHANNEL,
+    SLAVE_MODEL_BASED,
+    SLAVE_POSITION_FORCE,
+    SLAVE_POSITION_POSITION,
+    SLAVE_SLIDING_MODE,
+)
+from .four_channel import FourChannel
 from .master_impedance import MasterImpedance
+from .model_based import ModelBasedMaster, ModelBasedSlave
+from .position_force import PositionForce
+from .position_position import PositionPosition
 from .slave_sliding_mode import SlidingModeImpedance
 
 
@@ -23,6 +38,19 @@ class BuiltControllers:
     slave_state0: np.ndarray
     master: object = None
     slave: object = None
+
+
+def _q0(arm_spec) -> np.ndarray:
+    return np.asarray(arm_spec.q0 if arm_spec.q0 is not None else arm_spec.home, dtype=float)
+
+
+def _initial_task(scenario, master_arms, slave_arms):
+    """``x_m(0)`` [m], ``x_s(0)`` [m] and ``xd_s(0)`` [m/s] of the scenario's initial state."""
+    qm0, qs0 = _q0(scenario.master), _q0(scenario.slave)
+    xm0 = master_arms.true.task_position(qm0)
+    xs0 = slave_arms.true.task_position(qs0)
+    xds0 = slave_arms.true.joint_to_task_velocity(qs0, np.asarray(scenario.slave.qd0, float))
+    return xm0, xs0, xds0
 
 
 def build_proposed(scenario, master_arms, slave_arms, interaction) -> BuiltControllers:
@@ -43,7 +71,64 @@ def build_proposed(scenario, master_arms, slave_arms, interaction) -> BuiltContr
                             master, slave)
 
 
-BUILDERS = {"proposed": build_proposed}
+def build_model_based(scenario, master_arms, slave_arms, interaction) -> BuiltControllers:
+    """Model-based impedance pair: the proposed targets by inverse dynamics on the nominal
+    model, no adaptation, no sliding mode (``bilateral.controllers.model_based``)."""
+    ms, ss = scenario.controllers.master, scenario.controllers.slave
+    master = ModelBasedMaster(ms.M_d, ms.B_d, ms.K_d, master_arms.nominal.theta,
+                              master_arms.nominal.kin)
+    slave = ModelBasedSlave(ss.M_d, ss.B_d, ss.K_d, slave_arms.nominal.theta,
+                            slave_arms.nominal.kin)
+    xm0, _, _ = _initial_task(scenario, master_arms, slave_arms)
+    return BuiltControllers(MASTER_MODEL_BASED, master.packed, master.initial_state(xm0),
+                            SLAVE_MODEL_BASED, slave.packed, slave.initial_state(),
+                            master, slave)
+
+
+def build_position_position(scenario, master_arms, slave_arms, interaction) -> BuiltControllers:
+    """Position-position pair (``bilateral.controllers.position_position``)."""
+    spec = scenario.controllers.position_position
+    pair = PositionPosition(spec.kp, spec.kd, spec.b_m, spec.b_s, spec.compensation, spec.M_n,
+                            master_arms.nominal.theta, slave_arms.nominal.theta,
+                            master_arms.nominal.kin, slave_arms.nominal.kin)
+    xm0, xs0, xds0 = _initial_task(scenario, master_arms, slave_arms)
+    return BuiltControllers(MASTER_POSITION_POSITION, pair.master_packed,
+                            pair.master_initial_state(xm0, xs0, xds0),
+                            SLAVE_POSITION_POSITION, pair.slave_packed,
+                            pair.slave_initial_state(), pair, pair)
+
+
+def build_position_force(scenario, master_arms, slave_arms, interaction) -> BuiltControllers:
+    """Position-force pair (``bilateral.controllers.position_force``)."""
+    spec = scenario.controllers.position_force
+    pair = PositionForce(spec.kp, spec.kd, spec.k_f, spec.b_m, spec.compensation, spec.M_n,
+                         master_arms.nominal.theta, slave_arms.nominal.theta,
+                         slave_arms.nominal.kin)
+    xm0, _, _ = _initial_task(scenario, master_arms, slave_arms)
+    return BuiltControllers(MASTER_POSITION_FORCE, pair.master_packed,
+                            pair.master_initial_state(xm0), SLAVE_POSITION_FORCE,
+                            pair.slave_packed, pair.slave_initial_state(), pair, pair)
+
+
+def build_four_channel(scenario, master_arms, slave_arms, interaction) -> BuiltControllers:
+    """Lawrence's four-channel pair (``bilateral.controllers.four_channel``)."""
+    spec = scenario.controllers.four_channel
+    pair = FourChannel(spec.K_m, spec.B_m, spec.K_s, spec.B_s, spec.M_n, spec.c5, spec.c6,
+                       master_arms.nominal.theta, slave_arms.nominal.theta,
+                       master_arms.nominal.kin, slave_arms.nominal.kin)
+    xm0, xs0, xds0 = _initial_task(scenario, master_arms, slave_arms)
+    return BuiltControllers(MASTER_FOUR_CHANNEL, pair.master_packed,
+                            pair.master_initial_state(xm0, xs0, xds0), SLAVE_FOUR_CHANNEL,
+                            pair.slave_packed, pair.slave_initial_state(), pair, pair)
+
+
+BUILDERS = {
+    "proposed": build_proposed,
+    "model-based": build_model_based,
+    "position-position": build_position_position,
+    "position-force": build_position_force,
+    "four-channel": build_four_channel,
+}
 
 
 def build_controllers(scenario, master_arms, slave_arms, interaction) -> BuiltControllers:

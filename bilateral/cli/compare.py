@@ -1,0 +1,41 @@
+"""``bilateral compare NAME_OR_FILE --controllers LIST [--uncertainty LIST] --out DIR``:
+several controller pairs on one scenario, at several mass uncertainties."""
+
+from __future__ import annotations
+
+
+def register(sub) -> None:
+    from ..scenario import CONTROLLER_KINDS
+
+    p = sub.add_parser("compare", help="run several controllers on one scenario and compare them")
+    p.add_argument("scenario", help="built-in name (see `bilateral list`) or a .toml file")
+    p.add_argument("--controllers", default=",".join(CONTROLLER_KINDS), metavar="LIST",
+                   help=f"comma-separated controller kinds (default: all: "
+                        f"{','.join(CONTROLLER_KINDS)})")
+    p.add_argument("--uncertainty", default="0,0.15,0.3", metavar="LIST",
+                   help="comma-separated mass uncertainty levels u; both true plants get masses "
+                        "nominal*(1+u) (default: 0,0.15,0.3)")
+    p.add_argument("--out", default=None,
+                   help="results folder (default: results/compare-<scenario name>)")
+    p.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
+                   help="override a scenario value, e.g. --set simulation.duration=5 or "
+                        "--set controllers.four_channel.c5=-1")
+    p.add_argument("--no-figures", action="store_true", help="skip the PNG figures")
+    p.add_argument("--force", action="store_true",
+                   help="overwrite a results folder that holds another comparison")
+    p.set_defaults(func=run)
+
+
+def run(args) -> int:
+    from ..compare import compare
+
+    result = compare(args.scenario, args.controllers, args.uncertainty, args.out,
+                     overrides=args.overrides, figures=not args.no_figures, force=args.force)
+    print(result["markdown"], end="")
+    out = result["out"]
+    bad = [f"{r['controller']} at u = {r['uncertainty']:g}" for r in result["rows"]
+           if r["status"] != "ok"]
+    print(f"wrote {out}/comparison.csv, comparison.md"
+          + (", figures" if not args.no_figures else "")
+          + (f"; diverged: {', '.join(bad)}" if bad else ""))
+    return 3 if bad else 0

@@ -1,0 +1,145 @@
+"""Position-force bilateral control in task space.
+
+The slave is a position servo on the master's task position; the master reflects the measured
+environment force, scaled by ``k_f``. With ``f_e`` the force of the slave on the environment
+(the environment pushes back on the slave with ``-f_e``)::
+
+    f_m = -k_f f_e - B_m xd_m                                       (master)
+    u_s = K_p (x_m - x_s) + K_d (xd_m - xd_s)                       (slave)
+    f_s = compensated(u_s)   (``"none"``, ``"coriolis"`` or ``"inverse-dynamics"``, see
+                              :data:`bilateral.controllers.common.COMPENSATIONS`)
+
+The master uses no model: in steady state the operator holds ``f_h = k_f f_e``. Known answer
+(tested): with ``f_e = 0`` and ``B_m = 0`` the master command is zero and the master arm moves
+exactly as the free arm under the operator's force alone.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+from numba import njit
+
+from ..validation import as_array
+from .common import (
+    compensated_wrench_into,
+    compensation_code,
+    master_state_with_model,
+    mv,
+    pack_matrix,
+    pack_model,
+    pack_nonnegative_diagonal,
+)
+
+# master packed layout
+_M_KF, _M_B = 0, 1
+N_MASTER_PARAMS = 10
+# slave packed layout
+_KP, _KD, _MNI = 0, 9, 18
+_MODE = 27
+_THETA = 28
+_KIN = 34
+N_SLAVE_PARAMS = 37
+
+
+@dataclass(frozen=True)
+class PositionForce:
+    """Parameters of the position-force pair.
+
+    Parameters
+    ----------
+    kp : float, array-like (3,) or (3, 3)
+        Slave position gain ``K_p`` [N/m] (rotational axis [N m/rad]); symmetric positive
+        definite.
+    kd : float, array-like (3,) or (3, 3)
+        Slave velocity gain ``K_d`` [N s/m]; symmetric positive definite.
+    k_f : float
+        Force-scaling gain [-]: the master applies ``-k_f f_e``. 1 reflects the force as
+        measured; 0 leaves the master free.
+    b_m : float or array-like, shape (3,)
+        Local damping of the master [N s/m], diagonal, >= 0.
+    compensation : {"none", "coriolis", "inverse-dynamics"}
+        How the slave's ``u_s`` becomes its command.
+    M_n : float, array-like (3,) or (3, 3)
+        The slave's apparent inertia under ``"inverse-dynamics"`` [kg]; symmetric positive
+        definite.
+    theta_m, theta_s : array-like, shape (6,)
+        Nominal base parameters [kg m^2] (the master's is only logged).
+    lengths_s : array-like, shape (3,)
+        The slave's link lengths [m].
+    """
+
+    kp: object
+    kd: object
+    k_f: float
+    b_m: object
+    compensation: str
+    M_n: object
+    theta_m: object
+    theta_s: object
+    lengths_s: object
+    master_packed: np.ndarray = field(init=False, repr=False, compare=False)
+    slave_packed: np.ndarray = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self):
+        pm = np.zeros(N_MASTER_PARAMS)
+        pm[_M_KF] = float(as_array("k_f", self.k_f, ()))
+        pack_nonnegative_diagonal(pm, _M_B, "b_m", self.b_m)
+        ps = np.zeros(N_SLAVE_PARAMS)
+        pack_matrix(ps, _KP, "kp", self.kp)
+        pack_matrix(ps, _KD, "kd", self.kd)
+        mn = pack_matrix(ps, _MNI, "M_n", self.M_n)
+        ps[_MNI:_MNI + 9] = np.linalg.inv(mn).ravel()
+        ps[_MODE] = compensation_code(self.compensation)
+        pack_model(ps, _THETA, _KIN, self.theta_s, self.lengths_s)
+        object.__setattr__(self, "master_packed", pm)
+        object.__setattr__(self, "slave_packed", ps)
+
+    def master_initial_state(self, x0) -> np.ndarray:
+        """Master state at ``t = 0``: the nominal ``theta`` (logged only), ``x_m`` [m]."""
+        return master_state_with_model(self.theta_m, x0)
+
+    def slave_initial_state(self) -> np.ndarray:
+        """Slave state at ``t = 0`` (unused): zeros."""
+        from .layout import N_SLAVE_STATE
+
+        return np.zeros(N_SLAVE_STATE)
+
+
+@njit(cache=True)
+def position_force_master_step(t, state, inputs, p, dt, out):
+    """One tick of the force-reflecting master: writes ``f_m`` and ``a_m = 0`` into ``out``."""
+    x = inputs[0:3]
+    xd = inputs[3:6]
+    fe = inputs[18:21]
+    kf = p[_M_KF]
+    for i in range(3):
+        out[i] = -kf * fe[i] - mv(p, _M_B, xd, i)
+        out[3 + i] = 0.0
+        state[6 + i] = x[i]
+
+
+@njit(cache=True)
+def position_force_slave_step(t, state, inputs, p, dt, out):
+    """One tick of the position-servo slave: writes ``f_s`` and ``S = 0`` into ``out``."""
+    xs = inputs[0:3]
+    xds = inputs[3:6]
+    q = inputs[6:9]
+    qd = inputs[9:12]
+    xm = inputs[15:18]
+    xdm = inputs[18:21]
+    e = np.empty(3)
+    ed = np.empty(3)
+    u = np.empty(3)
+    f = np.empty(3)
+    for i in range(3):
+        e[i] = xm[i] - xs[i]
+        ed[i] = xdm[i] - xds[i]
+    for i in range(3):
+        u[i] = mv(p, _KP, e, i) + mv(p, _KD, ed, i)
+    compensated_wrench_into(int(p[_MODE]), q, qd, xds, u, p, _MNI, p[_THETA:_THETA + 6],
+                            p[_KIN:_KIN + 3], f)
+    for i in range(3):
+        out[i] = f[i]
+        out[3 + i] = 0.0

@@ -113,8 +113,8 @@ def test_fig5_comparison_for_reproduce(tmp_path, fig5_rows):
     assert (tmp_path / res["figure"]).stat().st_size > 1000
     v = res["verdict"]
     assert v["uncertainty"] == 0.3
-    assert v["rms_a"] == pytest.approx(fig5_rows[("proposed", 0.3)]["rms_position_error"],
-                                       rel=1e-12)
+    # the same scenario simulated twice: deterministic, so bit-identical
+    assert v["rms_a"] == fig5_rows[("proposed", 0.3)]["rms_position_error"]
     assert v["a_better"] is True
     assert "the proposed controller tracks better than the model-based stand-in" in \
         res["markdown"]

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 
@@ -29,7 +30,7 @@ def build_arm(spec: ArmSpec) -> Arms:
     """Nominal and true :class:`Planar3R` of an arm specification."""
     nominal = Planar3R(spec.masses, spec.lengths, spec.link_model, spec.home)
     masses = (spec.true_masses if spec.true_masses is not None
-              else tuple(m * (1.0 + spec.mass_error) for m in spec.masses))
+              else tuple(np.asarray(spec.masses) * (1.0 + np.asarray(spec.mass_error, float))))
     true = Planar3R(masses, spec.lengths, spec.true_link_model or spec.link_model, spec.home)
     return Arms(nominal, true)
 
@@ -45,6 +46,77 @@ def build_interaction(scenario: Scenario) -> Interaction:
 def _initial_state(spec: ArmSpec) -> tuple[np.ndarray, np.ndarray]:
     q0 = np.array(spec.q0 if spec.q0 is not None else spec.home, dtype=float)
     return q0, np.array(spec.qd0, dtype=float)
+
+
+class PackedRun(NamedTuple):
+    """Everything :func:`~bilateral.loop.run_loop` needs for one scenario, as plain arrays.
+
+    Built by :func:`pack_scenario`; the single run and the batch path
+    (:func:`bilateral.simulate_batch`) both start from it, so they feed the loop the same
+    numbers. Fields follow ``run_loop``'s arguments (the log is allocated by the caller).
+    """
+
+    n_steps: int
+    dt: float
+    substeps: int
+    log_every: int
+    max_speed: float
+    y0: np.ndarray
+    kin_m: np.ndarray
+    theta_m: np.ndarray
+    xhome_m: np.ndarray
+    kin_s: np.ndarray
+    theta_s: np.ndarray
+    xhome_s: np.ndarray
+    inter: np.ndarray
+    master_kind: int
+    master_params: np.ndarray
+    master_state0: np.ndarray
+    slave_kind: int
+    slave_params: np.ndarray
+    slave_state0: np.ndarray
+    delay_steps: int
+
+    @property
+    def n_rows(self) -> int:
+        """Rows of a complete log: ``ceil(n_steps / log_every)``."""
+        return (self.n_steps + self.log_every - 1) // self.log_every
+
+
+def pack_scenario(scenario: Scenario) -> PackedRun:
+    """Build a scenario's plants, operator, environment and controllers as packed arrays."""
+    sim = scenario.simulation
+    master, slave = build_arm(scenario.master), build_arm(scenario.slave)
+    inter = build_interaction(scenario)
+    ctrl = build_controllers(scenario, master, slave, inter)
+    qm0, qdm0 = _initial_state(scenario.master)
+    qs0, qds0 = _initial_state(scenario.slave)
+    return PackedRun(
+        n_steps=sim.n_steps, dt=float(sim.dt), substeps=int(sim.substeps),
+        log_every=int(sim.log_every), max_speed=float(sim.max_joint_speed),
+        y0=np.concatenate([qm0, qdm0, qs0, qds0]),
+        kin_m=master.true.kin, theta_m=master.true.theta, xhome_m=master.true.x_home,
+        kin_s=slave.true.kin, theta_s=slave.true.theta, xhome_s=slave.true.x_home,
+        inter=inter.packed,
+        master_kind=int(ctrl.master_kind), master_params=ctrl.master_params,
+        master_state0=ctrl.master_state0, slave_kind=int(ctrl.slave_kind),
+        slave_params=ctrl.slave_params, slave_state0=ctrl.slave_state0,
+        delay_steps=int(round(scenario.channel.delay / sim.dt)))
+
+
+def make_trace(scenario: Scenario, log: np.ndarray, rows: int, status: int, t_fail: float,
+               y_last: np.ndarray, wall: float, *, raise_on_divergence: bool = False) -> Trace:
+    """The :class:`Trace` of a finished loop (``status`` a ``STATUS_*`` code of the loop)."""
+    if status == STATUS_OK:
+        return Trace(log, "ok", "", float("nan"), y_last, scenario, wall)
+    cause = STATUS_MESSAGES[status]
+    trace = Trace(log[:rows], "diverged", cause, float(t_fail), y_last, scenario, wall)
+    if raise_on_divergence:
+        raise SimulationDiverged(
+            f"simulation diverged at t = {t_fail:.6g} s: {cause}; last good state "
+            f"q_m = {np.round(y_last[0:3], 6).tolist()}, q_s = {np.round(y_last[6:9], 6).tolist()}",
+            trace, float(t_fail), cause)
+    return trace
 
 
 def simulate(scenario, *, raise_on_divergence: bool = False) -> Trace:
@@ -65,31 +137,15 @@ def simulate(scenario, *, raise_on_divergence: bool = False) -> Trace:
     """
     if not isinstance(scenario, Scenario):
         scenario = load_scenario(scenario)
-    sim = scenario.simulation
-    master, slave = build_arm(scenario.master), build_arm(scenario.slave)
-    inter = build_interaction(scenario)
-    ctrl = build_controllers(scenario, master, slave, inter)
-    qm0, qdm0 = _initial_state(scenario.master)
-    qs0, qds0 = _initial_state(scenario.slave)
-    y0 = np.concatenate([qm0, qdm0, qs0, qds0])
-    n = sim.n_steps
-    log = np.full(((n + sim.log_every - 1) // sim.log_every, N_COLUMNS), np.nan)
-    delay_steps = int(round(scenario.channel.delay / sim.dt))
+    run = pack_scenario(scenario)
+    # every row up to ``rows`` is written by the loop; a diverged run is cut to ``rows``
+    log = np.empty((run.n_rows, N_COLUMNS))
     t0 = time.perf_counter()
     rows, status, t_fail, y_last = run_loop(
-        n, sim.dt, sim.substeps, sim.log_every, sim.max_joint_speed, SINGULARITY_TOL, y0,
-        master.true.kin, master.true.theta, master.true.x_home,
-        slave.true.kin, slave.true.theta, slave.true.x_home, inter.packed,
-        ctrl.master_kind, ctrl.master_params, ctrl.master_state0.copy(),
-        ctrl.slave_kind, ctrl.slave_params, ctrl.slave_state0.copy(), delay_steps, log)
+        run.n_steps, run.dt, run.substeps, run.log_every, run.max_speed, SINGULARITY_TOL,
+        run.y0, run.kin_m, run.theta_m, run.xhome_m, run.kin_s, run.theta_s, run.xhome_s,
+        run.inter, run.master_kind, run.master_params, run.master_state0.copy(),
+        run.slave_kind, run.slave_params, run.slave_state0.copy(), run.delay_steps, log)
     wall = time.perf_counter() - t0
-    if status == STATUS_OK:
-        return Trace(log, "ok", "", float("nan"), y_last, scenario, wall)
-    cause = STATUS_MESSAGES[status]
-    trace = Trace(log[:rows], "diverged", cause, float(t_fail), y_last, scenario, wall)
-    if raise_on_divergence:
-        raise SimulationDiverged(
-            f"simulation diverged at t = {t_fail:.6g} s: {cause}; last good state "
-            f"q_m = {np.round(y_last[0:3], 6).tolist()}, q_s = {np.round(y_last[6:9], 6).tolist()}",
-            trace, float(t_fail), cause)
-    return trace
+    return make_trace(scenario, log, rows, status, t_fail, y_last, wall,
+                      raise_on_divergence=raise_on_divergence)

@@ -39,7 +39,7 @@ from numba import njit
 
 from ..errors import ParameterError
 from ..robots.planar3r_kernels import N_THETA
-from ..robots.task_space_kernels import task_regressor_into
+from ..robots.task_space_kernels import task_regressor_tuple
 from ..validation import as_array, as_choice, as_matrix3
 
 ADAPTATIONS = ("off", "paper", "reference")
@@ -156,13 +156,47 @@ def _mv(p, off, x, i):
 
 
 @njit(cache=True)
+def impedance_acceleration(p, xd, x_rel, force):
+    """``M_d^-1 (force - B_d xd - K_d x_rel)`` with the packed master parameters, as a tuple.
+
+    ``xd``, ``x_rel``, ``force`` are arrays or 3-tuples; allocates nothing.
+    """
+    t0 = force[0] - _mv(p, _BD, xd, 0) - _mv(p, _KD, x_rel, 0)
+    t1 = force[1] - _mv(p, _BD, xd, 1) - _mv(p, _KD, x_rel, 1)
+    t2 = force[2] - _mv(p, _BD, xd, 2) - _mv(p, _KD, x_rel, 2)
+    tmp = (t0, t1, t2)
+    return _mv(p, _MDI, tmp, 0), _mv(p, _MDI, tmp, 1), _mv(p, _MDI, tmp, 2)
+
+
+@njit(cache=True)
 def impedance_acceleration_into(p, xd, x_rel, force, out):
     """``out = M_d^-1 (force - B_d xd - K_d x_rel)`` with the packed master parameters."""
-    tmp = np.empty(3)
-    for i in range(3):
-        tmp[i] = force[i] - _mv(p, _BD, xd, i) - _mv(p, _KD, x_rel, i)
-    for i in range(3):
-        out[i] = _mv(p, _MDI, tmp, i)
+    a0, a1, a2 = impedance_acceleration(p, xd, x_rel, force)
+    out[0] = a0
+    out[1] = a1
+    out[2] = a2
+
+
+@njit(cache=True)
+def _vec3(a, off):
+    return a[off], a[off + 1], a[off + 2]
+
+
+@njit(cache=True)
+def _y_dot(Y, t):
+    """``Y @ t`` for an 18-tuple ``Y`` (shape (3, 6), row-major) and a 6-vector ``t``."""
+    return (Y[0] * t[0] + Y[1] * t[1] + Y[2] * t[2] + Y[3] * t[3] + Y[4] * t[4] + Y[5] * t[5],
+            Y[6] * t[0] + Y[7] * t[1] + Y[8] * t[2] + Y[9] * t[3] + Y[10] * t[4]
+            + Y[11] * t[5],
+            Y[12] * t[0] + Y[13] * t[1] + Y[14] * t[2] + Y[15] * t[3] + Y[16] * t[4]
+            + Y[17] * t[5])
+
+
+@njit(cache=True)
+def _dot6(p, off, g):
+    """``p[off:off + 6] @ g`` for a 6-tuple ``g``."""
+    return (p[off] * g[0] + p[off + 1] * g[1] + p[off + 2] * g[2] + p[off + 3] * g[3]
+            + p[off + 4] * g[4] + p[off + 5] * g[5])
 
 
 @njit(cache=True)
@@ -170,54 +204,35 @@ def master_impedance_step(t, state, inputs, p, dt, out):
     """One control tick of the master: writes ``f_m``, ``a_m`` into ``out``, updates ``state``.
 
     ``state``: ``[0:6] theta_hat``, ``[6:9] x_r`` [m], ``[9:12] xd_r`` [m/s].
+    Allocation-free: every intermediate is a float or a tuple.
     """
-    x = inputs[0:3]
-    xd = inputs[3:6]
-    q = inputs[6:9]
-    qd = inputs[9:12]
-    fh = inputs[12:15]
-    xs = inputs[15:18]
-    fe = inputs[18:21]
-    kin = p[_KIN:_KIN + 3]
+    x = _vec3(inputs, 0)
+    xd = _vec3(inputs, 3)
+    q = _vec3(inputs, 6)
+    qd = _vec3(inputs, 9)
+    fh = _vec3(inputs, 12)
+    xs = _vec3(inputs, 15)
+    fe = _vec3(inputs, 18)
+    kin = _vec3(p, _KIN)
     mode = int(p[_MODE])
-    J = np.empty((3, 3))
-    Ji = np.empty((3, 3))
-    Jd = np.empty((3, 3))
-    qd_r = np.empty(3)
-    qdd_r = np.empty(3)
-    tmp = np.empty(3)
-    yq = np.empty((3, N_THETA))
-    Y = np.empty((3, N_THETA))
-    force = np.empty(3)
-    rel = np.empty(3)
-    a = np.empty(3)
-    drive = np.empty(3)  # the signal that drives adaptation
-    for i in range(3):
-        force[i] = fh[i] - fe[i]
+    force = (fh[0] - fe[0], fh[1] - fe[1], fh[2] - fe[2])
     if mode == 2:
-        xr = state[6:9]
-        xdr = state[9:12]
+        xr = _vec3(state, 6)
+        xdr = _vec3(state, 9)
+        rel = (xr[0] - xs[0], xr[1] - xs[1], xr[2] - xs[2])
+        xddr = impedance_acceleration(p, xdr, rel, force)
+        e = (x[0] - xr[0], x[1] - xr[1], x[2] - xr[2])
+        ed = (xd[0] - xdr[0], xd[1] - xdr[1], xd[2] - xdr[2])
+        v = (xdr[0] - _mv(p, _LR, e, 0), xdr[1] - _mv(p, _LR, e, 1),
+             xdr[2] - _mv(p, _LR, e, 2))
+        a = (xddr[0] - _mv(p, _LR, ed, 0), xddr[1] - _mv(p, _LR, ed, 1),
+             xddr[2] - _mv(p, _LR, ed, 2))
+        Y = task_regressor_tuple(q[0], q[1], q[2], qd[0], qd[1], qd[2], v[0], v[1], v[2],
+                                 a[0], a[1], a[2], kin)
+        drive = (xd[0] - v[0], xd[1] - v[1], xd[2] - v[2])
+        yt = _y_dot(Y, (state[0], state[1], state[2], state[3], state[4], state[5]))
         for i in range(3):
-            rel[i] = xr[i] - xs[i]
-        xddr = np.empty(3)
-        impedance_acceleration_into(p, xdr, rel, force, xddr)
-        v = np.empty(3)
-        e = np.empty(3)
-        ed = np.empty(3)
-        for i in range(3):
-            e[i] = x[i] - xr[i]
-            ed[i] = xd[i] - xdr[i]
-        for i in range(3):
-            v[i] = xdr[i] - _mv(p, _LR, e, i)
-            a[i] = xddr[i] - _mv(p, _LR, ed, i)
-        task_regressor_into(q, qd, v, a, kin, J, Ji, Jd, qd_r, qdd_r, tmp, yq, Y)
-        for i in range(3):
-            drive[i] = xd[i] - v[i]
-        for i in range(3):
-            acc = 0.0
-            for k in range(N_THETA):
-                acc += Y[i, k] * state[k]
-            out[i] = acc - _mv(p, _KDD, drive, i) - fh[i]
+            out[i] = yt[i] - _mv(p, _KDD, drive, i) - fh[i]
             out[3 + i] = a[i]
         # reference model: semi-implicit Euler
         for i in range(3):
@@ -225,37 +240,34 @@ def master_impedance_step(t, state, inputs, p, dt, out):
         for i in range(3):
             state[6 + i] = xr[i] + dt * state[9 + i]
     else:
+        rel = (x[0] - xs[0], x[1] - xs[1], x[2] - xs[2])
+        a = impedance_acceleration(p, xd, rel, force)
+        Y = task_regressor_tuple(q[0], q[1], q[2], qd[0], qd[1], qd[2], xd[0], xd[1], xd[2],
+                                 a[0], a[1], a[2], kin)
+        yt = _y_dot(Y, (state[0], state[1], state[2], state[3], state[4], state[5]))
         for i in range(3):
-            rel[i] = x[i] - xs[i]
-        impedance_acceleration_into(p, xd, rel, force, a)
-        task_regressor_into(q, qd, xd, a, kin, J, Ji, Jd, qd_r, qdd_r, tmp, yq, Y)
-        for i in range(3):
-            acc = 0.0
-            for k in range(N_THETA):
-                acc += Y[i, k] * state[k]
-            out[i] = acc - fh[i]
+            out[i] = yt[i] - fh[i]
             out[3 + i] = a[i]
-        for i in range(3):
-            drive[i] = xd[i] + _mv(p, _LAM, x, i)
+        drive = (xd[0] + _mv(p, _LAM, x, 0), xd[1] + _mv(p, _LAM, x, 1),
+                 xd[2] + _mv(p, _LAM, x, 2))
         for i in range(3):
             state[6 + i] = x[i]
             state[9 + i] = xd[i]
-    if mode == 0:
-        return
-    # theta_hat += -dt Gamma^-1 Y^T drive
-    g = np.empty(N_THETA)
-    for k in range(N_THETA):
-        g[k] = Y[0, k] * drive[0] + Y[1, k] * drive[1] + Y[2, k] * drive[2]
-    for k in range(N_THETA):
-        acc = 0.0
-        for j in range(N_THETA):
-            acc += p[_GI + N_THETA * k + j] * g[j]
-        state[k] -= dt * acc
-    if p[_PROJ] != 0.0:
+    if mode != 0:
+        # theta_hat += -dt Gamma^-1 Y^T drive, then the optional projection onto the box
+        g = (Y[0] * drive[0] + Y[6] * drive[1] + Y[12] * drive[2],
+             Y[1] * drive[0] + Y[7] * drive[1] + Y[13] * drive[2],
+             Y[2] * drive[0] + Y[8] * drive[1] + Y[14] * drive[2],
+             Y[3] * drive[0] + Y[9] * drive[1] + Y[15] * drive[2],
+             Y[4] * drive[0] + Y[10] * drive[1] + Y[16] * drive[2],
+             Y[5] * drive[0] + Y[11] * drive[1] + Y[17] * drive[2])
         for k in range(N_THETA):
-            lo = p[_TMIN + k]
-            hi = p[_TMAX + k]
-            if state[k] < lo:
-                state[k] = lo
-            elif state[k] > hi:
-                state[k] = hi
+            state[k] -= dt * _dot6(p, _GI + N_THETA * k, g)
+        if p[_PROJ] != 0.0:
+            for k in range(N_THETA):
+                lo = p[_TMIN + k]
+                hi = p[_TMAX + k]
+                if state[k] < lo:
+                    state[k] = lo
+                elif state[k] > hi:
+                    state[k] = hi

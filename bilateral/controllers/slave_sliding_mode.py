@@ -27,7 +27,7 @@ from numba import njit
 
 from ..errors import ParameterError
 from ..robots.planar3r_kernels import N_THETA
-from ..robots.task_space_kernels import task_regressor_into
+from ..robots.task_space_kernels import task_regressor_tuple
 from ..validation import as_array, as_choice, as_matrix3
 
 SWITCHINGS = ("sign", "saturation")
@@ -122,50 +122,57 @@ def switch_function(s, switching, phi):
     return z
 
 
+@njit(cache=True, error_model="numpy")
+def _switch(s, switching, phi):
+    """:func:`switch_function` that cannot raise (``phi > 0`` is validated at build time), so
+    that :func:`sliding_mode_step` needs no reference counting of its arrays."""
+    if switching == 0:
+        if s > 0.0:
+            return 1.0
+        if s < 0.0:
+            return -1.0
+        return 0.0
+    z = s / phi
+    if z > 1.0:
+        return 1.0
+    if z < -1.0:
+        return -1.0
+    return z
+
+
 @njit(cache=True)
 def sliding_mode_step(t, state, inputs, p, dt, out):
     """One control tick of the slave: writes ``f_s``, ``S`` into ``out``, updates ``state``.
 
-    ``state``: ``[0:3]`` the integral of eq. (7) [m/s].
+    ``state``: ``[0:3]`` the integral of eq. (7) [m/s]. Allocation-free.
     """
-    xs = inputs[0:3]
-    xds = inputs[3:6]
-    q = inputs[6:9]
-    qd = inputs[9:12]
-    fe = inputs[12:15]
-    xm = inputs[15:18]
-    xdm = inputs[18:21]
-    am = inputs[21:24]
-    e = np.empty(3)
-    ed = np.empty(3)
-    tmp = np.empty(3)
-    w = np.empty(3)
-    u = np.empty(3)
-    for i in range(3):
-        e[i] = xs[i] - xm[i]
-        ed[i] = xds[i] - xdm[i]
-    for i in range(3):
-        tmp[i] = _mv(p, _BD, ed, i) + _mv(p, _KD, e, i) + fe[i]
-    for i in range(3):
-        w[i] = _mv(p, _MDI, tmp, i)
+    e = (inputs[0] - inputs[15], inputs[1] - inputs[16], inputs[2] - inputs[17])
+    ed = (inputs[3] - inputs[18], inputs[4] - inputs[19], inputs[5] - inputs[20])
+    fe = (inputs[12], inputs[13], inputs[14])
+    tmp = (_mv(p, _BD, ed, 0) + _mv(p, _KD, e, 0) + fe[0],
+           _mv(p, _BD, ed, 1) + _mv(p, _KD, e, 1) + fe[1],
+           _mv(p, _BD, ed, 2) + _mv(p, _KD, e, 2) + fe[2])
+    w = (_mv(p, _MDI, tmp, 0), _mv(p, _MDI, tmp, 1), _mv(p, _MDI, tmp, 2))
     sw_mode = int(p[_SW])
     phi = p[_PHI]
-    for i in range(3):
-        s = ed[i] + state[i]
-        out[3 + i] = s
-        u[i] = am[i] - w[i] - p[_KG + i] * switch_function(s, sw_mode, phi)
-    J = np.empty((3, 3))
-    Ji = np.empty((3, 3))
-    Jd = np.empty((3, 3))
-    qd_r = np.empty(3)
-    qdd_r = np.empty(3)
-    yq = np.empty((3, N_THETA))
-    Y = np.empty((3, N_THETA))
-    task_regressor_into(q, qd, xds, u, p[_KIN:_KIN + 3], J, Ji, Jd, qd_r, qdd_r, tmp, yq, Y)
-    for i in range(3):
-        acc = 0.0
-        for k in range(N_THETA):
-            acc += Y[i, k] * p[_THETA + k]
-        out[i] = acc + fe[i]
+    s0 = ed[0] + state[0]
+    s1 = ed[1] + state[1]
+    s2 = ed[2] + state[2]
+    out[3] = s0
+    out[4] = s1
+    out[5] = s2
+    u0 = inputs[21] - w[0] - p[_KG] * _switch(s0, sw_mode, phi)
+    u1 = inputs[22] - w[1] - p[_KG + 1] * _switch(s1, sw_mode, phi)
+    u2 = inputs[23] - w[2] - p[_KG + 2] * _switch(s2, sw_mode, phi)
+    Y = task_regressor_tuple(inputs[6], inputs[7], inputs[8], inputs[9], inputs[10],
+                             inputs[11], inputs[3], inputs[4], inputs[5], u0, u1, u2,
+                             (p[_KIN], p[_KIN + 1], p[_KIN + 2]))
+    th = (p[_THETA], p[_THETA + 1], p[_THETA + 2], p[_THETA + 3], p[_THETA + 4], p[_THETA + 5])
+    out[0] = (Y[0] * th[0] + Y[1] * th[1] + Y[2] * th[2] + Y[3] * th[3] + Y[4] * th[4]
+              + Y[5] * th[5]) + fe[0]
+    out[1] = (Y[6] * th[0] + Y[7] * th[1] + Y[8] * th[2] + Y[9] * th[3] + Y[10] * th[4]
+              + Y[11] * th[5]) + fe[1]
+    out[2] = (Y[12] * th[0] + Y[13] * th[1] + Y[14] * th[2] + Y[15] * th[3] + Y[16] * th[4]
+              + Y[17] * th[5]) + fe[2]
     for i in range(3):
         state[i] += dt * w[i]

@@ -112,6 +112,16 @@ def pack_interaction(interaction: Interaction) -> np.ndarray:
 
 
 @njit(cache=True)
+def alpha_0_tuple(t, p):
+    """Operator's active force ``alpha_0(t)`` [N, N, N m] as a 3-tuple."""
+    return (p[IDX_AMPLITUDE] * math.sin(p[IDX_FREQUENCY] * t + p[IDX_PHASE]) + p[IDX_BIAS],
+            p[IDX_AMPLITUDE + 1] * math.sin(p[IDX_FREQUENCY + 1] * t + p[IDX_PHASE + 1])
+            + p[IDX_BIAS + 1],
+            p[IDX_AMPLITUDE + 2] * math.sin(p[IDX_FREQUENCY + 2] * t + p[IDX_PHASE + 2])
+            + p[IDX_BIAS + 2])
+
+
+@njit(cache=True)
 def alpha_0_into(t, p, out):
     """Operator's active force ``alpha_0(t)`` [N, N, N m]."""
     for i in range(3):
@@ -127,18 +137,47 @@ def _r_into(x, xd, p, out):
 
 
 @njit(cache=True)
+def _r_tuple(x0, x1, x2, v0, v1, v2, p):
+    """``r = xd + lambda x`` as a 3-tuple, the arithmetic of :func:`_r_into`."""
+    L = IDX_LAMBDA
+    return (v0 + p[L] * x0 + p[L + 1] * x1 + p[L + 2] * x2,
+            v1 + p[L + 3] * x0 + p[L + 4] * x1 + p[L + 5] * x2,
+            v2 + p[L + 6] * x0 + p[L + 7] * x1 + p[L + 8] * x2)
+
+
+@njit(cache=True)
+def operator_force_alpha(a0, x0, x1, x2, v0, v1, v2, p):
+    """``f_h = alpha_0 - alpha_m (xd + lambda x)`` for a given ``alpha_0 = a0`` (a 3-tuple).
+
+    Task position ``x`` [m, m, rad] from home, velocity ``v = xd``; returns a 3-tuple.
+    """
+    r0, r1, r2 = _r_tuple(x0, x1, x2, v0, v1, v2, p)
+    am = p[IDX_ALPHA_M]
+    return a0[0] - am * r0, a0[1] - am * r1, a0[2] - am * r2
+
+
+@njit(cache=True)
+def environment_force_tuple(x0, x1, x2, v0, v1, v2, p):
+    """``f_e = alpha_s (xd + lambda x)`` [N, N, N m] as a 3-tuple."""
+    r0, r1, r2 = _r_tuple(x0, x1, x2, v0, v1, v2, p)
+    a = p[IDX_ALPHA_S]
+    return r0 * a, r1 * a, r2 * a
+
+
+@njit(cache=True)
 def operator_force_into(t, x, xd, p, out):
     """``f_h = alpha_0(t) - alpha_m (xd + lambda x)`` [N, N, N m], written into ``out``."""
-    r0 = np.empty(3)
-    _r_into(x, xd, p, r0)
-    alpha_0_into(t, p, out)
-    for i in range(3):
-        out[i] -= p[IDX_ALPHA_M] * r0[i]
+    f0, f1, f2 = operator_force_alpha(alpha_0_tuple(t, p), x[0], x[1], x[2],
+                                      xd[0], xd[1], xd[2], p)
+    out[0] = f0
+    out[1] = f1
+    out[2] = f2
 
 
 @njit(cache=True)
 def environment_force_into(x, xd, p, out):
     """``f_e = alpha_s (xd + lambda x)`` [N, N, N m], written into ``out``."""
-    _r_into(x, xd, p, out)
-    for i in range(3):
-        out[i] *= p[IDX_ALPHA_S]
+    f0, f1, f2 = environment_force_tuple(x[0], x[1], x[2], xd[0], xd[1], xd[2], p)
+    out[0] = f0
+    out[1] = f1
+    out[2] = f2

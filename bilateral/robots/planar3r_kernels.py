@@ -346,6 +346,213 @@ def forward_dynamics_into(q, qd, tau, theta, m, c, dm, tmp, out):
     solve_spd3_into(m, tmp, out)
 
 
+# ----------------------------------------------------- scalar kernels (the compiled loop)
+#
+# The kernels below take and return floats and tuples of floats, never arrays, so that the
+# closed loop allocates nothing per tick and LLVM keeps every intermediate in registers. Each
+# performs the same floating-point operations, in the same order, as its ``_into`` twin above
+# (terms that are structurally zero are dropped: ``x + 0.0`` and ``x - 0.0`` equal ``x``), so
+# both give bit-identical results for finite inputs; ``tests/perf`` checks it.
+#
+# They are compiled with ``error_model="numpy"``: a zero divisor gives inf or NaN (which the
+# loop's finiteness check reports) instead of raising. A kernel that cannot raise lets its
+# callers drop the reference counting of their array arguments, which costs more than the
+# arithmetic here.
+
+
+@njit(cache=True, error_model="numpy")
+def arm_trig(q0, q1, q2):
+    """Sines and cosines of the link angles of joint angles ``q`` [rad].
+
+    Returns ``(s1, c1, s12, c12, s123, c123, s2, c2, s3, c3, s23, c23)``: absolute angles
+    ``q1``, ``q1 + q2``, ``q1 + q2 + q3`` (kinematics) and relative angles ``q2``, ``q3``,
+    ``q2 + q3`` (dynamics).
+    """
+    t12 = q0 + q1
+    t123 = t12 + q2
+    q23 = q1 + q2
+    return (math.sin(q0), math.cos(q0), math.sin(t12), math.cos(t12),
+            math.sin(t123), math.cos(t123), math.sin(q1), math.cos(q1),
+            math.sin(q2), math.cos(q2), math.sin(q23), math.cos(q23))
+
+
+@njit(cache=True, error_model="numpy")
+def pose_jacobian_trig(kin, s1, c1, s12, c12, s123, c123):
+    """End-effector position and Jacobian rows 0-1 from :func:`arm_trig` (row 2 is ones).
+
+    Returns ``(p_x, p_y, j00, j01, j02, j10, j11, j12)`` [m], [m/rad]; ``phi = q1 + q2 + q3``.
+    """
+    l1, l2, l3 = kin[0], kin[1], kin[2]
+    px = l1 * c1 + l2 * c12 + l3 * c123
+    py = l1 * s1 + l2 * s12 + l3 * s123
+    j02 = -l3 * s123
+    j01 = -l2 * s12 + j02
+    j00 = -l1 * s1 + j01
+    j12 = l3 * c123
+    j11 = l2 * c12 + j12
+    j10 = l1 * c1 + j11
+    return px, py, j00, j01, j02, j10, j11, j12
+
+
+@njit(cache=True, error_model="numpy")
+def jacobian_dot_trig(kin, s1, c1, s12, c12, s123, c123, w0, w1, w2):
+    """Rows 0-1 of ``dJ/dt`` along joint velocity ``w`` [rad/s] (row 2 is zero)."""
+    l1, l2, l3 = kin[0], kin[1], kin[2]
+    w12 = w0 + w1
+    w123 = w12 + w2
+    d02 = -l3 * c123 * w123
+    d01 = -l2 * c12 * w12 + d02
+    d00 = -l1 * c1 * w0 + d01
+    d12 = -l3 * s123 * w123
+    d11 = -l2 * s12 * w12 + d12
+    d10 = -l1 * s1 * w0 + d11
+    return d00, d01, d02, d10, d11, d12
+
+
+@njit(cache=True, error_model="numpy")
+def mass_matrix_trig(theta, c2, c3, c23):
+    """Upper triangle ``(M11, M12, M13, M22, M23, M33)`` of ``M(q)`` [kg m^2]."""
+    a1, a2, a3, a4, a5, a6 = theta[0], theta[1], theta[2], theta[3], theta[4], theta[5]
+    m11 = a1 + a2 + a3 + 2.0 * (a4 * c2 + a5 * c23 + a6 * c3)
+    m12 = a2 + a3 + a4 * c2 + a5 * c23 + 2.0 * a6 * c3
+    m13 = a3 + a5 * c23 + a6 * c3
+    m22 = a2 + a3 + 2.0 * a6 * c3
+    m23 = a3 + a6 * c3
+    return m11, m12, m13, m22, m23, a3
+
+
+@njit(cache=True, error_model="numpy")
+def coriolis_vector_trig(theta, s2, s3, s23, w0, w1, w2):
+    """``C(q, qd) qd`` [N m] with the Christoffel-form ``C`` of :func:`coriolis_matrix_into`."""
+    a4, a5, a6 = theta[3], theta[4], theta[5]
+    # the non-zero partials dM/dq2 (d..) and dM/dq3 (e..), as in _mass_matrix_partials_into
+    d11 = -2.0 * (a4 * s2 + a5 * s23)
+    d12 = -(a4 * s2 + a5 * s23)
+    d13 = -a5 * s23
+    e11 = -2.0 * (a5 * s23 + a6 * s3)
+    e12 = -(a5 * s23 + 2.0 * a6 * s3)
+    e13 = -(a5 * s23 + a6 * s3)
+    e22 = -2.0 * a6 * s3
+    e23 = -a6 * s3
+    # C_ij = sum_k (dM_ij/dq_k + dM_ik/dq_j - dM_jk/dq_i) qd_k / 2, zero terms dropped
+    c00 = 0.5 * d11 * w1 + 0.5 * e11 * w2
+    c01 = 0.5 * d11 * w0 + 0.5 * (d12 + d12) * w1 + 0.5 * (e12 + d13) * w2
+    c02 = 0.5 * e11 * w0 + 0.5 * (d13 + e12) * w1 + 0.5 * (e13 + e13) * w2
+    c10 = 0.5 * -d11 * w0 + 0.5 * (e12 - d13) * w2
+    c11 = 0.5 * e22 * w2
+    c12 = 0.5 * (e12 - d13) * w0 + 0.5 * e22 * w1 + 0.5 * (e23 + e23) * w2
+    c20 = 0.5 * -e11 * w0 + 0.5 * (d13 - e12) * w1
+    c21 = 0.5 * (d13 - e12) * w0 + 0.5 * -e22 * w1
+    # c22 = 0
+    return (c00 * w0 + c01 * w1 + c02 * w2,
+            c10 * w0 + c11 * w1 + c12 * w2,
+            c20 * w0 + c21 * w1)
+
+
+@njit(cache=True, error_model="numpy")
+def cholesky3(m11, m12, m13, m22, m23, m33):
+    """Cholesky factor ``L`` (``M = L L^T``) of an SPD 3x3 matrix given by its upper triangle.
+
+    Returns ``(l00, l10, l20, l11, l21, l22)``; the arithmetic of :func:`solve_spd3_into`.
+    """
+    l00 = math.sqrt(m11)
+    l10 = m12 / l00
+    l20 = m13 / l00
+    l11 = math.sqrt(m22 - l10 * l10)
+    l21 = (m23 - l20 * l10) / l11
+    l22 = math.sqrt(m33 - l20 * l20 - l21 * l21)
+    return l00, l10, l20, l11, l21, l22
+
+
+@njit(cache=True, error_model="numpy")
+def cholesky3_solve(L, b0, b1, b2):
+    """Solve ``L L^T x = b`` for a factor ``L`` of :func:`cholesky3`."""
+    l00, l10, l20, l11, l21, l22 = L
+    y0 = b0 / l00
+    y1 = (b1 - l10 * y0) / l11
+    y2 = (b2 - l20 * y0 - l21 * y1) / l22
+    x2 = y2 / l22
+    x1 = (y1 - l21 * x2) / l11
+    x0 = (y0 - l10 * x1 - l20 * x2) / l00
+    return x0, x1, x2
+
+
+@njit(cache=True, error_model="numpy")
+def solve_spd3(m11, m12, m13, m22, m23, m33, b0, b1, b2):
+    """Solve ``M x = b`` for a symmetric positive definite ``M`` given by its upper triangle.
+
+    The same Cholesky arithmetic as :func:`solve_spd3_into`.
+    """
+    return cholesky3_solve(cholesky3(m11, m12, m13, m22, m23, m33), b0, b1, b2)
+
+
+@njit(cache=True, error_model="numpy")
+def forward_dynamics_trig(theta, s2, c2, s3, c3, s23, c23, w0, w1, w2, tau0, tau1, tau2):
+    """``qdd = M^-1 (tau - C qd)`` [rad/s^2] from :func:`arm_trig`'s relative-angle terms."""
+    m11, m12, m13, m22, m23, m33 = mass_matrix_trig(theta, c2, c3, c23)
+    h0, h1, h2 = coriolis_vector_trig(theta, s2, s3, s23, w0, w1, w2)
+    return solve_spd3(m11, m12, m13, m22, m23, m33, tau0 - h0, tau1 - h1, tau2 - h2)
+
+
+@njit(cache=True, error_model="numpy")
+def mass_factor_trig(theta, c2, c3, c23):
+    """Cholesky factor of ``M(q)`` (:func:`cholesky3`) from :func:`arm_trig`'s cosines."""
+    m11, m12, m13, m22, m23, m33 = mass_matrix_trig(theta, c2, c3, c23)
+    return cholesky3(m11, m12, m13, m22, m23, m33)
+
+
+@njit(cache=True, error_model="numpy")
+def forward_dynamics_factored(theta, L, s2, s3, s23, w0, w1, w2, tau0, tau1, tau2):
+    """:func:`forward_dynamics_trig` with the mass matrix's factor ``L`` computed beforehand.
+
+    The factorisation depends on the joint angles only; splitting it from the solve lets a
+    caller start it early. The result is bit-identical.
+    """
+    h0, h1, h2 = coriolis_vector_trig(theta, s2, s3, s23, w0, w1, w2)
+    return cholesky3_solve(L, tau0 - h0, tau1 - h1, tau2 - h2)
+
+
+@njit(cache=True, error_model="numpy")
+def inv3(a00, a01, a02, a10, a11, a12, a20, a21, a22):
+    """Inverse of a 3x3 matrix by its adjugate, as :func:`inv3_into`.
+
+    Returns ``(det, i00, i01, i02, i10, i11, i12, i20, i21, i22)``; a singular matrix gives
+    ``det = 0`` and a NaN inverse.
+    """
+    c00 = a11 * a22 - a12 * a21
+    c01 = a12 * a20 - a10 * a22
+    c02 = a10 * a21 - a11 * a20
+    det = a00 * c00 + a01 * c01 + a02 * c02
+    if det == 0.0:
+        nan = math.nan
+        return 0.0, nan, nan, nan, nan, nan, nan, nan, nan, nan
+    inv = 1.0 / det
+    return (det,
+            c00 * inv, (a02 * a21 - a01 * a22) * inv, (a01 * a12 - a02 * a11) * inv,
+            c01 * inv, (a00 * a22 - a02 * a20) * inv, (a02 * a10 - a00 * a12) * inv,
+            c02 * inv, (a01 * a20 - a00 * a21) * inv, (a00 * a11 - a01 * a10) * inv)
+
+
+@njit(cache=True, error_model="numpy")
+def regressor_trig(s2, c2, s3, c3, s23, c23, w0, w1, w2, r1, r2, r3, a0, a1, a2):
+    """:func:`regressor_into` as an 18-tuple ``Y[i, k]`` (row-major, shape (3, 6)).
+
+    ``w``: joint velocity ``qd`` [rad/s]; ``r``: ``qd_r``; ``a``: ``qdd_r`` [rad/s^2].
+    """
+    wsum = w0 + w1 + w2
+    y03 = 2.0 * c2 * a0 + c2 * a1 - s2 * w1 * r1 - s2 * (w0 + w1) * r2
+    y13 = c2 * a0 + s2 * w0 * r1
+    y04 = (2.0 * a0 + a1 + a2) * c23 - s23 * ((w1 + w2) * r1 + wsum * (r2 + r3))
+    y14 = c23 * a0 + s23 * w0 * r1
+    y05 = (2.0 * a0 + 2.0 * a1 + a2) * c3 - s3 * (w2 * (r1 + r2) + wsum * r3)
+    y25 = (a0 + a1) * c3 + s3 * (w0 + w1) * (r1 + r2)
+    a01 = a0 + a1
+    a012 = a0 + a1 + a2
+    return (a0, a01, a012, y03, y04, y05,
+            0.0, a01, a012, y13, y14, y05,
+            0.0, 0.0, a012, 0.0, y14, y25)
+
+
 # ------------------------------------------------------------ allocating wrappers (API)
 
 

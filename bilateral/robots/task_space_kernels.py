@@ -18,14 +18,19 @@ from numba import njit
 
 from .planar3r_kernels import (
     N_THETA,
+    arm_trig,
     coriolis_matrix_into,
+    inv3,
     inv3_into,
+    jacobian_dot_trig,
     jacobian_dot_into,
     jacobian_into,
     mass_matrix_into,
     matTvec3_into,
     matvec3_into,
+    pose_jacobian_trig,
     regressor_into,
+    regressor_trig,
 )
 
 
@@ -105,3 +110,45 @@ def task_regressor(q, qd, v, a, kin):
 def joint_torque_from_task_force_into(J, f, out):
     """``tau = J^T f`` [N m] for a task wrench ``f`` [N, N, N m]."""
     matTvec3_into(J, f, out)
+
+
+# ------------------------------------------------- scalar forms (allocation-free, same bits)
+# ``error_model="numpy"``: see the scalar kernels of ``planar3r_kernels``.
+
+
+@njit(cache=True, error_model="numpy")
+def _jT_row(j0, j1, j2, y):
+    """Row ``i`` of ``Ji^T Y_q``: ``(j0, j1, j2)`` is column ``i`` of ``Ji``; ``y`` is 18-tuple."""
+    return (j0 * y[0] + j1 * y[6] + j2 * y[12],
+            j0 * y[1] + j1 * y[7] + j2 * y[13],
+            j0 * y[2] + j1 * y[8] + j2 * y[14],
+            j0 * y[3] + j1 * y[9] + j2 * y[15],
+            j0 * y[4] + j1 * y[10] + j2 * y[16],
+            j0 * y[5] + j1 * y[11] + j2 * y[17])
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def task_regressor_tuple(q0, q1, q2, w0, w1, w2, v0, v1, v2, a0, a1, a2, kin):
+    """:func:`task_regressor_into` without scratch arrays: ``Y_x`` as an 18-tuple.
+
+    ``q`` [rad], ``w = qd`` [rad/s], task reference velocity ``v`` and acceleration ``a``;
+    returns ``Y_x[i, k]`` row-major, shape (3, 6), bit-identical to the array form.
+    """
+    s1, c1, s12, c12, s123, c123, s2, c2, s3, c3, s23, c23 = arm_trig(q0, q1, q2)
+    _, _, j00, j01, j02, j10, j11, j12 = pose_jacobian_trig(kin, s1, c1, s12, c12, s123, c123)
+    det, i00, i01, i02, i10, i11, i12, i20, i21, i22 = inv3(
+        j00, j01, j02, j10, j11, j12, 1.0, 1.0, 1.0)
+    d00, d01, d02, d10, d11, d12 = jacobian_dot_trig(kin, s1, c1, s12, c12, s123, c123,
+                                                     w0, w1, w2)
+    r0 = i00 * v0 + i01 * v1 + i02 * v2
+    r1 = i10 * v0 + i11 * v1 + i12 * v2
+    r2 = i20 * v0 + i21 * v1 + i22 * v2
+    b0 = a0 - (d00 * r0 + d01 * r1 + d02 * r2)
+    b1 = a1 - (d10 * r0 + d11 * r1 + d12 * r2)
+    b2 = a2  # row 2 of dJ/dt is zero
+    qdd0 = i00 * b0 + i01 * b1 + i02 * b2
+    qdd1 = i10 * b0 + i11 * b1 + i12 * b2
+    qdd2 = i20 * b0 + i21 * b1 + i22 * b2
+    yq = regressor_trig(s2, c2, s3, c3, s23, c23, w0, w1, w2, r0, r1, r2, qdd0, qdd1, qdd2)
+    return (_jT_row(i00, i10, i20, yq) + _jT_row(i01, i11, i21, yq)
+            + _jT_row(i02, i12, i22, yq))

@@ -1,0 +1,138 @@
+"""Many scenarios in one compiled call, on every core: :func:`simulate_batch`.
+
+Each run is packed exactly as :func:`bilateral.simulate` packs it
+(:func:`~bilateral.simulate.pack_scenario`) and executes exactly the same compiled loop
+(:func:`~bilateral.loop.run_loop`), called from a numba ``prange`` over worker threads
+(:func:`~bilateral.loop.run_batch`). So a run gives bit-identical results alone or in a batch,
+with or without other runs beside it, on any number of workers.
+
+Threads rather than processes: the runs share nothing but read-only parameters, a thread costs
+nothing to start, and no trace is pickled back. ``bench/batch_scaling.py`` measures both.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Iterable
+
+import numpy as np
+
+from .controllers.layout import N_MASTER_STATE, N_SLAVE_STATE
+from .robots.planar3r import SINGULARITY_TOL
+from .scenario import Scenario, load_scenario
+from .simulate import PackedRun, make_trace, pack_scenario
+from .trace import Trace
+from .trace_layout import N_COLUMNS
+
+__all__ = ["simulate_batch", "default_workers", "log_bytes"]
+
+
+def default_workers() -> int:
+    """Worker threads used when none are asked for: numba's thread count (the cores)."""
+    import numba
+
+    return int(numba.config.NUMBA_NUM_THREADS)
+
+
+def log_bytes(scenario: Scenario) -> int:
+    """Memory [bytes] of one run's logged trace: ``ceil(n_steps / log_every)`` rows of
+    ``N_COLUMNS`` float64 values."""
+    sim = scenario.simulation
+    rows = (sim.n_steps + sim.log_every - 1) // sim.log_every
+    return rows * N_COLUMNS * 8
+
+
+def _stack(runs: list[PackedRun], name: str, dtype=float) -> np.ndarray:
+    return np.ascontiguousarray(np.array([getattr(r, name) for r in runs], dtype=dtype))
+
+
+def _stack_ragged(arrays: list[np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
+    width = max(a.shape[0] for a in arrays)
+    out = np.zeros((len(arrays), width))
+    for i, a in enumerate(arrays):
+        out[i, :a.shape[0]] = a
+    return out, np.array([a.shape[0] for a in arrays], dtype=np.int64)
+
+
+def simulate_batch(scenarios: Iterable, workers: int | None = None, *,
+                   raise_on_divergence: bool = False) -> list[Trace]:
+    """Simulate many scenarios in one compiled call, spread over ``workers`` threads.
+
+    Parameters
+    ----------
+    scenarios : iterable of Scenario, str or Path
+        The runs (built-in names and TOML paths are loaded).
+    workers : int, optional
+        Worker threads, >= 1; default :func:`default_workers` (every core). Runs are handed
+        out longest first, round robin, so that the workers finish together.
+    raise_on_divergence : bool
+        Raise :class:`~bilateral.errors.SimulationDiverged` for the first run (in input order)
+        that diverged, instead of returning its trace marked ``status = "diverged"``.
+
+    Returns
+    -------
+    list of Trace
+        One per scenario, in input order; each equal, bit for bit, to ``simulate(scenario)``.
+        Their ``data`` arrays are views into one buffer of
+        ``sum(log_bytes(s) for s in scenarios)`` bytes. ``wall_time_s`` of each is its share of
+        the batch's wall time in proportion to its ticks, times the number of workers (an
+        estimate of the time the run alone would take).
+
+    Raises
+    ------
+    ParameterError
+        ``workers`` is not an integer >= 1.
+    """
+    from .errors import ParameterError
+    from .loop import run_batch
+
+    scenarios = [s if isinstance(s, Scenario) else load_scenario(s) for s in scenarios]
+    if workers is None:
+        workers = default_workers()
+    if isinstance(workers, bool) or not isinstance(workers, (int, np.integer)) or workers < 1:
+        raise ParameterError(f"workers: expected an integer >= 1, got {workers!r}")
+    if not scenarios:
+        return []
+    runs = [pack_scenario(s) for s in scenarios]
+    n = len(runs)
+    workers = int(min(workers, n))
+    n_rows = np.array([r.n_rows for r in runs], dtype=np.int64)
+    log_start = np.zeros(n + 1, dtype=np.int64)
+    np.cumsum(n_rows, out=log_start[1:])
+    log = np.empty((int(log_start[-1]), N_COLUMNS))
+    mp, mp_len = _stack_ragged([r.master_params for r in runs])
+    sp, sp_len = _stack_ragged([r.slave_params for r in runs])
+    mstate = np.array([r.master_state0 for r in runs], dtype=float).reshape(n, N_MASTER_STATE)
+    sstate = np.array([r.slave_state0 for r in runs], dtype=float).reshape(n, N_SLAVE_STATE)
+    n_steps = _stack(runs, "n_steps", np.int64)
+    order = np.argsort(-n_steps, kind="stable").astype(np.int64)
+    rows = np.zeros(n, dtype=np.int64)
+    status = np.zeros(n, dtype=np.int64)
+    t_fail = np.full(n, np.nan)
+    y_last = np.empty((n, 12))
+    t0 = time.perf_counter()
+    run_batch(workers, order, n_steps, _stack(runs, "dt"), _stack(runs, "substeps", np.int64),
+              _stack(runs, "log_every", np.int64), _stack(runs, "max_speed"), SINGULARITY_TOL,
+              _stack(runs, "y0"), _stack(runs, "kin_m"), _stack(runs, "theta_m"),
+              _stack(runs, "xhome_m"), _stack(runs, "kin_s"), _stack(runs, "theta_s"),
+              _stack(runs, "xhome_s"), _stack(runs, "inter"),
+              _stack(runs, "master_kind", np.int64), mp, mp_len, mstate,
+              _stack(runs, "slave_kind", np.int64), sp, sp_len, sstate,
+              _stack(runs, "delay_steps", np.int64), log, log_start, rows, status, t_fail,
+              y_last)
+    wall = time.perf_counter() - t0
+    # ticks each run executed (a diverged run stopped at t_fail)
+    ticks = np.where(status == 0, n_steps,
+                     np.rint(np.nan_to_num(t_fail) / _stack(runs, "dt")).astype(np.int64))
+    total = max(int(ticks.sum()), 1)
+    traces = [make_trace(scenarios[i], log[log_start[i]:log_start[i + 1]], int(rows[i]),
+                         int(status[i]), float(t_fail[i]), y_last[i].copy(),
+                         wall * workers * int(ticks[i]) / total)
+              for i in range(n)]
+    if raise_on_divergence:
+        for i, trace in enumerate(traces):
+            if trace.status != "ok":
+                make_trace(scenarios[i], log[log_start[i]:log_start[i + 1]], int(rows[i]),
+                           int(status[i]), float(t_fail[i]), y_last[i].copy(),
+                           trace.wall_time_s, raise_on_divergence=True)
+    return traces

@@ -1,0 +1,189 @@
+"""``bilateral batch SCENARIO... [--set K=V] [--sweep K=V1,V2,...] --out DIR``: many runs.
+
+Every scenario given is combined with every point of the sweep grid (the Cartesian product of
+the ``--sweep`` keys); ``--set`` applies to all runs. The runs execute in one compiled call on
+every core (:func:`bilateral.simulate_batch`), in chunks whose logged traces fit
+``--max-memory``; one metrics row per run goes to ``DIR/batch.csv``, in run order, and the
+runs' resolved settings to ``DIR/batch.json``. Both are written atomically, ``batch.csv`` last.
+
+Exit status: 0 when every run finished (diverged runs are results, marked in the ``status``
+column), 3 with ``--fail-on-divergence`` if any diverged, 2 for bad input.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import itertools
+import json
+import sys
+from pathlib import Path
+
+SWEEP_HELP = ("vary a scenario value over a list, e.g. --sweep controllers.slave.k_g=1,2,4 "
+              "(values are TOML: 1e-3, \"sign\", [1, 2, 3]); several --sweep form a grid")
+
+# metrics copied into the CSV, per-axis lists spread over columns _0.._2
+_SCALARS = ("status", "cause", "t_fail", "steps", "duration_s", "rms_position_error_norm",
+            "max_position_error", "rms_master_effort", "rms_slave_effort", "chattering_index",
+            "wall_time_s")
+_VECTORS = ("rms_position_error", "max_abs_position_error", "rms_velocity_error",
+            "rms_force_error")
+
+
+def register(sub) -> None:
+    p = sub.add_parser("batch", help="run many scenarios or a parameter sweep on every core, "
+                       "one metrics row per run")
+    p.add_argument("scenarios", nargs="+", metavar="SCENARIO",
+                   help="built-in names (see `bilateral list`) or .toml files")
+    p.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
+                   help="override a value in every run, e.g. --set simulation.duration=5")
+    p.add_argument("--sweep", action="append", default=[], metavar="KEY=V1,V2,...",
+                   help=SWEEP_HELP)
+    p.add_argument("--out", required=True, help="results folder (batch.csv, batch.json)")
+    p.add_argument("--workers", type=int, default=None,
+                   help="worker threads (default: every core)")
+    p.add_argument("--max-memory", type=float, default=512.0, metavar="MB",
+                   help="memory for the logged traces of one chunk of runs [MB] "
+                        "(default 512; see simulation.log_every)")
+    p.add_argument("--force", action="store_true", help="overwrite an earlier batch.csv")
+    p.add_argument("--fail-on-divergence", action="store_true",
+                   help="exit with status 3 if any run diverged")
+    p.set_defaults(func=run)
+
+
+def split_values(text: str) -> list[str]:
+    """Split ``"1, [2, 3], 'a,b'"`` at the commas outside brackets and quotes."""
+    parts, depth, quote, cur = [], 0, "", []
+    for ch in text:
+        if quote:
+            quote = "" if ch == quote else quote
+        elif ch in "\"'":
+            quote = ch
+        elif ch in "[{":
+            depth += 1
+        elif ch in "]}":
+            depth -= 1
+        elif ch == "," and depth == 0:
+            parts.append("".join(cur).strip())
+            cur = []
+            continue
+        cur.append(ch)
+    parts.append("".join(cur).strip())
+    return parts
+
+
+def parse_sweeps(items: list[str]) -> list[tuple[str, list]]:
+    """``["a.b=1,2", ...]`` as ``[("a.b", [1, 2]), ...]`` (values parsed as TOML)."""
+    from ..errors import ScenarioError
+    from ..scenario import _parse_override_value
+
+    out = []
+    for item in items:
+        if "=" not in item:
+            raise ScenarioError(f"--sweep {item}: expected key=v1,v2,..., for example "
+                                "controllers.slave.k_g=1,2,4")
+        key, text = item.split("=", 1)
+        values = [v for v in split_values(text) if v != ""]
+        if not key.strip() or not values:
+            raise ScenarioError(f"--sweep {item}: expected key=v1,v2,..., for example "
+                                "controllers.slave.k_g=1,2,4")
+        out.append((key.strip(), [_parse_override_value(v) for v in values]))
+    keys = [k for k, _ in out]
+    if len(set(keys)) != len(keys):
+        raise ScenarioError(f"--sweep: each key once, got {', '.join(keys)}")
+    return out
+
+
+def build_runs(sources, overrides, sweeps) -> list[tuple[str, dict, object]]:
+    """Every (source, sweep point) pair as ``(source, point, Scenario)``, validated up front."""
+    from ..scenario import load_scenario, parse_overrides
+
+    base = parse_overrides(overrides)
+    keys = [k for k, _ in sweeps]
+    grid = list(itertools.product(*[v for _, v in sweeps])) if sweeps else [()]
+    runs = []
+    for source in sources:
+        for values in grid:
+            point = dict(zip(keys, values))
+            runs.append((source, point, load_scenario(source, {**base, **point})))
+    return runs
+
+
+def _chunks(runs, max_bytes: float):
+    from ..batch import log_bytes
+
+    chunk, size = [], 0
+    for item in runs:
+        b = log_bytes(item[2])
+        if chunk and size + b > max_bytes:
+            yield chunk
+            chunk, size = [], 0
+        chunk.append(item)
+        size += b
+    if chunk:
+        yield chunk
+
+
+def _row(index, source, point, keys, scenario, metrics) -> dict:
+    row = {"run": index, "scenario": scenario.name, "source": str(source)}
+    for k in keys:
+        v = point[k]
+        row[k] = json.dumps(v) if isinstance(v, (list, dict)) else v
+    for k in _SCALARS:
+        row[k] = metrics[k]
+    for k in _VECTORS:
+        vals = metrics[k] or [None, None, None]
+        for i, v in enumerate(vals):
+            row[f"{k}_{i}"] = v
+    row["scenario_sha256"] = scenario.sha256()
+    return row
+
+
+def run(args) -> int:
+    from ..batch import simulate_batch
+    from ..errors import ScenarioError
+    from ..metrics import compute_metrics, provenance
+    from ..results import atomic_write_json, atomic_write_text
+
+    sweeps = parse_sweeps(args.sweep)
+    runs = build_runs(args.scenarios, args.overrides, sweeps)
+    if args.workers is not None and args.workers < 1:
+        raise ScenarioError(f"--workers: expected an integer >= 1, got {args.workers}")
+    if not args.max_memory > 0:
+        raise ScenarioError(f"--max-memory: expected a value > 0 [MB], got {args.max_memory}")
+    out = Path(args.out)
+    if (out / "batch.csv").exists() and not args.force:
+        raise ScenarioError(f"--out {str(out)!r}: holds an earlier batch.csv; expected an empty "
+                            "folder or --force")
+    out.mkdir(parents=True, exist_ok=True)
+    if (out / "batch.csv").exists():
+        (out / "batch.csv").unlink()  # until this batch completes, the folder holds no result
+    keys = [k for k, _ in sweeps]
+    rows, index = [], 0
+    for chunk in _chunks(runs, args.max_memory * 1e6):
+        traces = simulate_batch([sc for _, _, sc in chunk], workers=args.workers)
+        for (source, point, scenario), trace in zip(chunk, traces):
+            rows.append(_row(index, source, point, keys, scenario, compute_metrics(trace)))
+            index += 1
+        del traces
+    manifest = {
+        "provenance": provenance(None),
+        "command": ["bilateral", "batch", *sys.argv[2:]] if sys.argv[1:2] == ["batch"] else None,
+        "overrides": list(args.overrides),
+        "sweeps": {k: v for k, v in sweeps},
+        "runs": [{"run": i, "source": str(src), "point": pt, "scenario": sc.resolved()}
+                 for i, (src, pt, sc) in enumerate(runs)],
+    }
+    atomic_write_json(out / "batch.json", manifest)
+    buf = io.StringIO()
+    writer = csv.DictWriter(buf, fieldnames=list(rows[0].keys()), lineterminator="\n")
+    writer.writeheader()
+    for row in rows:
+        writer.writerow({k: ("" if v is None else v) for k, v in row.items()})
+    atomic_write_text(out / "batch.csv", buf.getvalue())
+    diverged = sum(1 for r in rows if r["status"] != "ok")
+    print(f"batch: {len(rows)} runs, {len(rows) - diverged} ok, {diverged} diverged; "
+          f"results in {out / 'batch.csv'}")
+    if diverged and args.fail_on_divergence:
+        return 3
+    return 0

@@ -77,7 +77,7 @@ class ArmSpec(_Spec):
     home: Vector3 = (0.3, 1.4, -0.9)
     q0: Vector3 | None = None
     qd0: Vector3 = (0.0, 0.0, 0.0)
-    mass_error: float = 0.0
+    mass_error: VectorOrScalar = 0.0
     true_masses: Vector3 | None = None
     true_link_model: Literal["rod", "point"] | None = None
 
@@ -98,9 +98,10 @@ class ArmSpec(_Spec):
     @field_validator("mass_error")
     @classmethod
     def _mass_error(cls, v):
-        if not math.isfinite(v) or v <= -1.0:
-            raise ValueError(f"expected a finite value > -1 (true masses = masses (1 + "
-                             f"mass_error)), got {v}")
+        _vec3_or_scalar(v)
+        if np.any(np.asarray(v, dtype=float) <= -1.0):
+            raise ValueError(f"expected finite values > -1 (true masses = masses (1 + "
+                             f"mass_error), one value or one per link), got {v}")
         return v
 
 

@@ -6,7 +6,9 @@
 'ok'
 """
 
-from importlib.metadata import PackageNotFoundError, version
+from . import _numba_cache  # noqa: F401  (first: sets numba's cache folder)
+
+from importlib.metadata import PackageNotFoundError, version  # noqa: E402
 
 try:
     __version__ = version("bilateral-teleop")

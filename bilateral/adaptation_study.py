@@ -16,6 +16,11 @@ LAWS = (
     ("off", {}),
     ("paper", {}),
     ("reference", {}),
+    # faster adaptation (the update uses Gamma^-1 = 100)
+    ("paper, gamma = 0.01", {"controllers.master.adaptation": "paper",
+                             "controllers.master.gamma": 0.01}),
+    ("reference, gamma = 0.01", {"controllers.master.adaptation": "reference",
+                                 "controllers.master.gamma": 0.01}),
     # the reference law's feedback K_D alone: estimates frozen by an enormous Gamma
     ("reference, estimates frozen", {"controllers.master.adaptation": "reference",
                                      "controllers.master.gamma": 1e12}),

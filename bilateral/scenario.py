@@ -465,7 +465,8 @@ class Scenario(_Spec):
 
     # ------------------------------------------------------------------ helpers
     def resolved(self) -> dict:
-        """Every field, defaults included, as plain JSON-compatible data."""
+        """Every field the run reads, defaults included, as plain JSON-compatible data (the
+        controller tables of kinds other than the selected one are left out)."""
         return self.model_dump(mode="json", by_alias=True)
 
     def sha256(self) -> str:
@@ -622,8 +623,8 @@ def _format_error(err: dict) -> str:
     msg = err["msg"]
     if msg.startswith("Value error, "):
         msg = msg[len("Value error, "):]
-        if msg.split(": ", 1)[0] in ("duration", "channel.delay") or ": " in msg.split(" ")[0]:
-            return msg
+        if msg.split(": ", 1)[0] in ("duration", "channel.delay"):
+            return msg  # a model-level check that names its own field
         return f"{path}: {msg}"
     shown = json.dumps(value) if isinstance(value, (int, float, str, list, bool)) else repr(value)
     if len(shown) > 60:

@@ -530,10 +530,9 @@ def compare(source, controllers=CONTROLLER_KINDS, uncertainties=DEFAULT_UNCERTAI
     out = Path(out if out is not None else f"results/compare-{data.get('name', 'custom')}")
     done = out / "comparison.json"
     if done.exists():
-        try:
-            old = json.loads(done.read_text(encoding="utf-8")).get("config_sha256")
-        except (OSError, ValueError):
-            old = None
+        from .results import _read_json_dict
+
+        old = (_read_json_dict(done) or {}).get("config_sha256")
         if old != digest and not force:
             raise ScenarioError(f"--out {str(out)!r}: holds another comparison; expected an "
                                 "empty folder, the same comparison, or --force")

@@ -54,6 +54,11 @@ def chattering_index(trace: Trace, signal: str = "fs") -> float:
     return float(np.abs(np.diff(x, axis=0)).sum() / span)
 
 
+def _log_every(trace: Trace) -> int:
+    scenario = trace.scenario
+    return scenario.simulation.log_every if scenario is not None else 1
+
+
 def compute_metrics(trace: Trace) -> dict:
     """Every metric of ``metrics.json`` except the provenance (see ``docs/formats.md``)."""
     e = trace["xs"] - trace["xm"]
@@ -76,7 +81,10 @@ def compute_metrics(trace: Trace) -> dict:
         if trace.n_rows else None,
         "rms_slave_effort": float(np.sqrt(np.mean(np.sum(trace["fs"] ** 2, axis=1))))
         if trace.n_rows else None,
-        "chattering_index": chattering_index(trace) if trace.n_rows > 1 else None,
+        # total variation needs every tick: a decimated log aliases a command that flips
+        # every tick, so the index is left out when rows were skipped
+        "chattering_index": chattering_index(trace)
+        if trace.n_rows > 1 and _log_every(trace) == 1 else None,
         "wall_time_s": float(trace.wall_time_s),
     }
     for key, value in list(out.items()):

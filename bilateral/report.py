@@ -11,6 +11,7 @@ from pathlib import Path
 import numpy as np
 
 from .adaptation_study import adaptation_study
+from .errors import ScenarioError
 from .metrics import compute_metrics
 from .results import atomic_write_json, atomic_write_text, save_figure
 from .run_outputs import write_run
@@ -51,17 +52,21 @@ def reproduce(out, force: bool = False) -> dict:
     from .simulate import simulate
 
     out = Path(out)
-    if out.exists() and force:
-        for child in ("report.md", "summary.json"):
-            if (out / child).exists():
-                (out / child).unlink()
+    if out.exists() and not out.is_dir():
+        raise ScenarioError(f"--out {str(out)!r}: is a file; expected a folder")
+    if out.exists() and any(out.iterdir()) and not force:
+        raise ScenarioError(f"--out {str(out)!r}: is not empty; expected a new folder, or "
+                            "--force to replace an earlier reproduction")
     out.mkdir(parents=True, exist_ok=True)
+    for child in ("report.md", "summary.json"):  # no old report beside new results
+        if (out / child).exists():
+            (out / child).unlink()
     rows, traces = [], {}
     for name, kind, fig_name, caption in PAPER_FIGURES:
         scenario = load_scenario(name)
         trace = simulate(scenario)
         traces[name] = trace
-        metrics = write_run(out / name, trace, figures=True, force=force or True)
+        metrics = write_run(out / name, trace, figures=True, force=force)
         fig, _ = PLOTTERS[kind](trace, title=caption)
         save_figure(fig, out / fig_name)
         bounded, words = _bounded_verdict(trace)

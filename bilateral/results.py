@@ -21,6 +21,9 @@ def atomic_write_bytes(path, data: bytes) -> Path:
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
     try:
+        umask = os.umask(0)
+        os.umask(umask)
+        os.fchmod(fd, 0o666 & ~umask)  # as open() would create it, not mkstemp's 0600
         with os.fdopen(fd, "wb") as fh:
             fh.write(data)
             fh.flush()
@@ -57,23 +60,45 @@ def save_figure(fig, path, **kwargs) -> Path:
     return atomic_write_bytes(path, buf.getvalue())
 
 
+RUN_FILES = ("metrics.json", "trace.csv", "scenario.toml", "position.png", "error.png",
+             "velocity.png", "force.png")
+"""Every file ``bilateral run`` may write; ``metrics.json`` first, since it marks completion."""
+
+
+def _read_json_dict(path: Path):
+    try:
+        data = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return None
+    return data if isinstance(data, dict) else None
+
+
 def prepare_out_dir(out, scenario, force: bool = False) -> Path:
-    """Create ``out``; refuse (``ScenarioError``) to reuse a folder holding another scenario's
-    result unless ``force``. An earlier result of the same scenario is marked stale first."""
+    """Create ``out`` for a run of ``scenario`` and clear the previous run's files.
+
+    Refuses (``ScenarioError``) a folder holding another scenario's result unless ``force``.
+    Every file an earlier run wrote is removed, ``metrics.json`` first, so until the new run
+    completes the folder holds nothing that looks like a result.
+    """
     out = Path(out)
+    if out.exists() and not out.is_dir():
+        raise ScenarioError(f"--out {str(out)!r}: is a file; expected a folder")
     metrics = out / "metrics.json"
+    old = _read_json_dict(metrics) if metrics.exists() else None
     if metrics.exists() and not force:
-        try:
-            old = json.loads(metrics.read_text(encoding="utf-8"))
-            old_sha = old.get("provenance", {}).get("scenario_sha256")
-        except (OSError, ValueError):
-            old_sha = None
+        prov = old.get("provenance") if old else None
+        old_sha = prov.get("scenario_sha256") if isinstance(prov, dict) else None
         if old_sha != scenario.sha256():
+            which = prov.get("scenario") if isinstance(prov, dict) else "unreadable"
             raise ScenarioError(
-                f"--out {str(out)!r}: holds the result of another scenario "
-                f"({old.get('provenance', {}).get('scenario') if old_sha else 'unreadable'}); "
+                f"--out {str(out)!r}: holds the result of another scenario ({which}); "
                 "expected an empty folder, the same scenario, or --force")
     out.mkdir(parents=True, exist_ok=True)
-    if metrics.exists():
-        metrics.unlink()  # until the new run completes, the folder holds no complete result
+    listed = old.get("files", []) if old else []
+    names = list(RUN_FILES) + [n for n in listed if isinstance(n, str) and "/" not in n
+                                and n not in RUN_FILES]
+    for name in names:
+        target = out / name
+        if target.is_file():
+            target.unlink()
     return out

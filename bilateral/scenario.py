@@ -105,6 +105,12 @@ class ArmSpec(_Spec):
         return v
 
 
+LOG_ROW_BYTES = 52 * 8
+"""Memory of one logged row (52 float64 columns) [bytes]."""
+MAX_LOG_BYTES = 4 * 2**30
+"""Largest log a scenario may ask for [bytes]; decimate with ``simulation.log_every``."""
+
+
 class SimulationSpec(_Spec):
     """Time grid and integrator."""
 
@@ -134,6 +140,14 @@ class SimulationSpec(_Spec):
         if abs(n - round(n)) > 1e-6 * max(1.0, n) or round(n) < 1:
             raise ValueError(f"duration: expected a whole number (>= 1) of control periods dt = "
                              f"{self.dt}, got duration/dt = {n:.6g}")
+        rows = -(-round(n) // self.log_every)
+        size = rows * LOG_ROW_BYTES
+        if size > MAX_LOG_BYTES:
+            raise ValueError(
+                f"duration: {self.duration:g} s at dt = {self.dt:g} s logs {rows:,} rows "
+                f"({size / 2**30:.3g} GiB); expected at most {MAX_LOG_BYTES / 2**30:g} GiB of log: "
+                f"raise simulation.log_every to at least "
+                f"{-(-round(n) * LOG_ROW_BYTES // MAX_LOG_BYTES)}")
         return self
 
     @property
@@ -443,8 +457,25 @@ class Scenario(_Spec):
     plots: list[Literal["position", "error", "velocity", "force"]] = ["position", "error",
                                                                        "velocity", "force"]
 
+    @field_validator("name")
+    @classmethod
+    def _name(cls, v):
+        if not v.strip() or any(c in v for c in "/\\") or v.strip() in (".", ".."):
+            raise ValueError(f"expected a non-empty name without path separators (it names the "
+                             f"results folder), got {v!r}")
+        return v
+
     @model_validator(mode="after")
     def _consistent(self):
+        if self.channel.delay >= self.simulation.duration:
+            raise ValueError(f"channel.delay: expected less than simulation.duration = "
+                             f"{self.simulation.duration:g} s, got {self.channel.delay:g} s")
+        for side in ("master", "slave"):
+            qd0 = getattr(self, side).qd0
+            if max(abs(v) for v in qd0) > self.simulation.max_joint_speed:
+                raise ValueError(f"{side}.qd0: expected joint speeds <= simulation."
+                                 f"max_joint_speed = {self.simulation.max_joint_speed:g} rad/s, "
+                                 f"got {list(qd0)}")
         d = self.channel.delay / self.simulation.dt
         if abs(d - round(d)) > 1e-6 * max(1.0, d):
             raise ValueError(f"channel.delay: expected a whole number of control periods dt = "
@@ -531,11 +562,21 @@ def builtin_names() -> list[str]:
 
 def _read_source(name_or_path) -> tuple[dict, str]:
     path = Path(str(name_or_path))
-    if path.suffix == ".toml" or path.exists():
+    text_arg = str(name_or_path)
+    looks_like_path = (path.suffix == ".toml" or "/" in text_arg or "\\" in text_arg
+                       or isinstance(name_or_path, Path))
+    if looks_like_path or (text_arg not in builtin_names() and path.exists()):
+        if path.is_dir():
+            raise ScenarioError(f"scenario: {text_arg!r} is a folder; expected a TOML file or "
+                                f"one of {', '.join(builtin_names())}")
         if not path.is_file():
-            raise ScenarioError(f"scenario: file {str(path)!r} does not exist; expected a TOML "
+            raise ScenarioError(f"scenario: file {text_arg!r} does not exist; expected a TOML "
                                 f"file or one of {', '.join(builtin_names())}")
-        text = path.read_text(encoding="utf-8")
+        try:
+            text = path.read_text(encoding="utf-8")
+        except UnicodeDecodeError as exc:
+            raise ScenarioError(f"scenario: {text_arg!r} is not UTF-8 text (byte {exc.start}); "
+                                "expected a TOML file") from None
         default_name = path.stem
     else:
         names = builtin_names()
@@ -623,8 +664,11 @@ def _format_error(err: dict) -> str:
     msg = err["msg"]
     if msg.startswith("Value error, "):
         msg = msg[len("Value error, "):]
-        if msg.split(": ", 1)[0] in ("duration", "channel.delay"):
-            return msg  # a model-level check that names its own field
+        head = msg.split(": ", 1)[0]
+        model = _model_for(loc) if loc else Scenario
+        if model is not None and head.split(".")[0] in model.model_fields:
+            # a model-level check that names its own field, relative to the model
+            return f"{path}.{msg}" if loc else msg
         return f"{path}: {msg}"
     shown = json.dumps(value) if isinstance(value, (int, float, str, list, bool)) else repr(value)
     if len(shown) > 60:

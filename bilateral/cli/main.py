@@ -71,9 +71,18 @@ def main(argv: list[str] | None = None) -> int:
               file=sys.stderr)
         return EXIT_BAD_INPUT
     except KeyboardInterrupt:
-        print("bilateral: interrupted; no partial result was left looking complete",
-              file=sys.stderr)
-        return 130
+        return _interrupted()
+    except SystemError as exc:
+        # numba re-raises an interrupt that arrived inside compiled code as a SystemError
+        if isinstance(exc.__cause__ or exc.__context__, KeyboardInterrupt):
+            return _interrupted()
+        raise
+
+
+def _interrupted() -> int:
+    print("bilateral: interrupted; no partial result was left looking complete",
+          file=sys.stderr)
+    return 130
 
 
 def entry() -> None:  # console script

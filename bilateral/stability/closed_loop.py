@@ -225,8 +225,9 @@ def ideal_response(g, z0, duration, dt=1e-2, amplitude=1.0, frequency=1.0, phase
     alpha = amp * np.sin(np.outer(tm, freq) + ph) + bias_
     z = np.empty((n, N_STATE))
     z[0] = np.asarray(z0, dtype=float)
-    for k in range(n - 1):
-        z[k + 1] = phi @ z[k] + gam @ alpha[k]
     alpha_t = amp * np.sin(np.outer(t, freq) + ph) + bias_
-    signals = {name: z @ c.T + alpha_t @ d.T for name, (c, d) in output_matrices(g).items()}
+    with np.errstate(over="ignore", invalid="ignore"):  # an unstable loop overflows: callers
+        for k in range(n - 1):                          # check the result is finite
+            z[k + 1] = phi @ z[k] + gam @ alpha[k]
+        signals = {name: z @ c.T + alpha_t @ d.T for name, (c, d) in output_matrices(g).items()}
     return t, signals

@@ -92,6 +92,15 @@ class SignalBounds:
             object.__setattr__(self, name, arr)
 
 
+class _UnboundedSignals(SignalBounds):
+    """Signal bounds of an ideal closed loop that grows without bound (every bound infinite)."""
+
+    def __init__(self, source: str):
+        for name in ("v_m", "v_s", "a_m", "u0", "x_m", "x_s"):
+            object.__setattr__(self, name, np.full(3, np.inf))
+        object.__setattr__(self, "source", source)
+
+
 @dataclass(frozen=True, eq=False)
 class SlidingReport:
     """The sliding condition, per task axis.
@@ -206,6 +215,10 @@ def signal_envelope(scenario, motion_factor: float = MOTION_FACTOR,
                             scenario.simulation.duration, 1e-2, a0.amplitude, a0.frequency,
                             a0.phase, a0.bias)
     peak = {k: np.abs(v).max(axis=0) for k, v in sig.items()}
+    if not all(np.all(np.isfinite(v)) for v in peak.values()):
+        # the ideal closed loop is unbounded: no finite K_g dominates its model error
+        return _UnboundedSignals(source=f"ideal closed loop over "
+                                 f"{scenario.simulation.duration:g} s is unbounded")
     return SignalBounds(fm * peak["v_m"], fm * peak["v_s"], fa * peak["a_m"], fa * peak["u0"],
                         fm * peak["x_m"], fm * peak["x_s"],
                         source=f"ideal closed loop over {scenario.simulation.duration:g} s, "
@@ -336,6 +349,11 @@ def sliding_condition(scenario, signal_bounds: SignalBounds | None = None,
     b = signal_bounds if signal_bounds is not None else signal_envelope(
         scenario, motion_factor, accel_factor)
     k = _k_g(scenario)
+    if isinstance(b, _UnboundedSignals):  # nothing to sample: the condition cannot hold
+        inf = np.full(3, np.inf)
+        return SlidingReport(k_g=k, capability=np.full(3, np.nan), disturbance=inf,
+                             margin_axes=-inf, margin=-np.inf, worst_axis=0, e_norm=np.nan,
+                             signal_bounds=b, parameters="not evaluated", n_samples=0)
     err, disturbance, n, words = _sliding_arrays(scenario, b, uncertainty)
     capability = comparison_matrix(err) @ k                      # (n, 3)
     per = capability - disturbance

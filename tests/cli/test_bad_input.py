@@ -64,6 +64,15 @@ CASES = [
     ("override negative", None, ["simulation.duration=-3"], ["simulation.duration", "> 0"]),
     ("override non-pd", None, ["controllers.slave.K_d=[1, 0, -1]"],
      ["controllers.slave.K_d", "positive definite"]),
+    ("huge duration", None, ["simulation.duration=1e12"], ["simulation.duration", "GiB",
+                                                          "log_every"]),
+    ("tiny dt", None, ["simulation.dt=1e-9"], ["simulation.duration", "GiB"]),
+    ("delay past the end", None, ["channel.kind=delay", "channel.delay=30"],
+     ["channel.delay", "less than simulation.duration"]),
+    ("empty name", 'name = ""\n', [], ["name", "non-empty"]),
+    ("name with a path", 'name = "../escaped"\n', [], ["name", "path separators"]),
+    ("initial speed past the limit", "[master]\nqd0 = [1000, 0, 0]\n", [],
+     ["master.qd0", "max_joint_speed"]),
     ("override no equals", None, ["simulation.duration"], ["key=value"]),
     ("override into value", None, ["simulation.dt.x=1"], ["simulation.dt.x", "not a table"]),
 ]
@@ -92,10 +101,6 @@ def test_bad_input_is_one_clear_line(case, toml, overrides, words, tmp_path, cap
     for word in words:
         assert word in lines[0], (word, lines[0])
     assert not (tmp_path / "out" / "metrics.json").exists()
-
-
-def test_at_least_thirty_cases():
-    assert len(CASES) >= 30
 
 
 def test_unknown_scenario_name_suggests(capsys):

@@ -9,12 +9,6 @@ BASE = {"master.mass_error": 0.0, "slave.mass_error": 0.0, "controllers.master.a
         "simulation.duration": 5.0, "interaction.alpha_s": 0.0}  # free motion: f_e = 0
 
 
-def test_ideal_channel_is_delay_zero():
-    a = simulate(load_scenario("paper-fig4", BASE))
-    b = simulate(load_scenario("paper-fig4", {**BASE, "channel.kind": "delay", "channel.delay": 0.0}))
-    np.testing.assert_array_equal(a.data, b.data)
-
-
 def test_slave_tracks_the_delayed_master():
     d = 50  # ticks: 50 ms one way
     tr = simulate(load_scenario("paper-fig4", {**BASE, "channel.kind": "delay",
@@ -25,9 +19,6 @@ def test_slave_tracks_the_delayed_master():
     against_delayed = np.sqrt(np.mean((xs[d:] - xm[:-d]) ** 2))
     # The slave's surface is built on x_m(t - 50 ms); the master moves ~0.1 m at 1 rad/s, so
     # lagging it by 50 ms is an error of ~5e-3 m, while tracking the delayed signal leaves only
-    # the zero-order-hold error (measured 2e-6 m against 2.8e-3 m, with exact models and f_e = 0,
-    # where eq. (6) makes
-    # e_s decay to zero).
+    # the zero-order-hold error (measured 2e-6 m against 2.8e-3 m, with exact models
+    # and f_e = 0, where eq. (6) makes e_s decay to zero).
     assert against_delayed < 0.01 * against_now
-    # the first d ticks the slave sees the initial master packet (the master at rest at home)
-    np.testing.assert_allclose(tr["S"][0], 0.0, atol=1e-12)

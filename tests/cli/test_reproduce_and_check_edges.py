@@ -1,0 +1,33 @@
+"""Edges of reproduce, metrics and check found by review."""
+
+import numpy as np
+
+from bilateral import compute_metrics, load_scenario, simulate
+from bilateral.cli.main import main
+
+
+def test_reproduce_refuses_a_non_empty_folder(tmp_path, capsys):
+    out = tmp_path / "rep"
+    out.mkdir()
+    (out / "report.md").write_text("# OLD REPORT\n")
+    assert main(["reproduce", "--out", str(out)]) == 2
+    assert "not empty" in capsys.readouterr().err
+    assert (out / "report.md").read_text() == "# OLD REPORT\n"  # untouched
+
+
+def test_chattering_index_needs_every_tick():
+    s = load_scenario("paper-fig4", {"simulation.duration": 2.0})
+    full = compute_metrics(simulate(s))["chattering_index"]
+    decimated = compute_metrics(simulate(s.replace(**{"simulation.log_every": 10})))
+    assert full > 0
+    assert decimated["chattering_index"] is None  # a decimated log would alias it
+    assert decimated["steps"] == 200
+
+
+def test_check_of_an_unbounded_loop_fails_instead_of_erroring(capsys):
+    # alpha_s = -30: the ideal closed loop grows without bound; every condition that depends
+    # on bounded signals fails, and check says so with status 1 (not bad input, 2)
+    assert main(["check", "paper-fig4", "--set", "interaction.alpha_s=-30"]) == 1
+    out = capsys.readouterr()
+    assert "FAILS" in out.out and "unbounded" in out.out
+    assert "Warning" not in out.err

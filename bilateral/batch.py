@@ -3,8 +3,9 @@
 Each run is packed exactly as :func:`bilateral.simulate` packs it
 (:func:`~bilateral.simulate.pack_scenario`) and executes exactly the same compiled loop
 (:func:`~bilateral.loop.run_loop`), called from a numba ``prange`` over worker threads
-(:func:`~bilateral.loop.run_batch`). So a run gives bit-identical results alone or in a batch,
-with or without other runs beside it, on any number of workers.
+(:func:`~bilateral.loop.run_batch`, or its twin for the paper's controller pair). So a run
+gives bit-identical results alone or in a batch, with or without other runs beside it, on any
+number of workers.
 
 Threads rather than processes: the runs share nothing but read-only parameters, a thread costs
 nothing to start, and no trace is pickled back. ``bench/batch_scaling.py`` measures both.
@@ -84,7 +85,7 @@ def simulate_batch(scenarios: Iterable, workers: int | None = None, *,
         ``workers`` is not an integer >= 1.
     """
     from .errors import ParameterError
-    from .loop import run_batch
+    from .loop import is_paper_pair, run_batch, run_batch_paper
 
     scenarios = [s if isinstance(s, Scenario) else load_scenario(s) for s in scenarios]
     if workers is None:
@@ -110,8 +111,10 @@ def simulate_batch(scenarios: Iterable, workers: int | None = None, *,
     status = np.zeros(n, dtype=np.int64)
     t_fail = np.full(n, np.nan)
     y_last = np.empty((n, 12))
+    paper = all(is_paper_pair(r.master_kind, r.slave_kind) for r in runs)
+    kernel = run_batch_paper if paper else run_batch
     t0 = time.perf_counter()
-    run_batch(workers, order, n_steps, _stack(runs, "dt"), _stack(runs, "substeps", np.int64),
+    kernel(workers, order, n_steps, _stack(runs, "dt"), _stack(runs, "substeps", np.int64),
               _stack(runs, "log_every", np.int64), _stack(runs, "max_speed"), SINGULARITY_TOL,
               _stack(runs, "y0"), _stack(runs, "kin_m"), _stack(runs, "theta_m"),
               _stack(runs, "xhome_m"), _stack(runs, "kin_s"), _stack(runs, "theta_s"),

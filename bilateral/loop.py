@@ -14,29 +14,35 @@ Every control tick ``k`` (period ``dt``, zero-order hold):
 
 The channel delays each direction by ``delay_steps`` ticks (0: ideal).
 
-Speed. Nothing in a tick allocates: the arm kernels work on floats and tuples of floats
-(:func:`~bilateral.robots.planar3r_kernels.arm_trig` and friends), so LLVM keeps them in
-registers. Work that a tick would otherwise repeat is done once, without changing a single
-rounding: the first RK4 stage reuses the measurement's kinematics and forces (same state,
-same time), and ``alpha_0(t)`` is evaluated once per distinct stage time (stages 2 and 3 share
+Speed (docs/performance.md). Nothing in a tick allocates: the arm kernels work on floats and
+tuples of floats (:func:`~bilateral.robots.planar3r_kernels.arm_trig` and friends), so LLVM keeps
+them in registers, and no kernel called in a tick can raise, so no array is reference-counted.
+Work that a tick would otherwise repeat is done once, without changing a single rounding: the
+sines and cosines of the measured joint angles serve the measurement, the paper's two
+controllers (called directly, not through the dispatch, which would cost the reference
+counting of four arrays per call), RK4 stage 1 (same state, same time) and the singularity
+check; ``alpha_0(t)`` is evaluated once per distinct stage time (stages 2 and 3 share
 ``t + h/2``; the last stage's time is usually the next tick's). The results are bit-identical to
-a straightforward evaluation of every stage (``tests/perf``).
+the straightforward loop, which evaluates everything anew at every stage (``tests/perf``).
 
 :func:`run_batch` runs many closed loops in one compiled call, spread over threads; each run
 executes exactly :func:`run_loop`, so a run gives the same bits alone or in a batch.
+:data:`run_loop_paper` and :data:`run_batch_paper` are the same functions compiled for the
+paper's controller pair only (see :func:`loop_for`).
 """
 
 from __future__ import annotations
 
 import math
+import types
 
 import numpy as np
 from numba import njit, prange
 
 from .controllers.dispatch import MASTER_IMPEDANCE, SLAVE_SLIDING_MODE, master_step, slave_step
 from .controllers.layout import N_MASTER_IN, N_MASTER_OUT, N_SLAVE_IN, N_SLAVE_OUT
-from .controllers.master_impedance import master_impedance_step
-from .controllers.slave_sliding_mode import sliding_mode_step
+from .controllers.master_impedance import master_impedance_step_trig
+from .controllers.slave_sliding_mode import sliding_mode_step_trig
 from .interaction.models import alpha_0_tuple, environment_force_tuple, operator_force_alpha
 from .robots.planar3r_kernels import (
     arm_trig,
@@ -62,31 +68,6 @@ STATUS_MESSAGES = {
     STATUS_SINGULAR_SLAVE: "the slave arm reached its singularity (|sin q2| below tolerance)",
     STATUS_SPEED: "a joint speed exceeded max_joint_speed",
 }
-
-
-@njit(cache=True)
-def master_control(kind, t, state, inputs, p, dt, out):
-    """:func:`~bilateral.controllers.dispatch.master_step`, with the paper's controller called
-    directly.
-
-    A direct call lets LLVM inline the controller into the loop and drop the reference counting
-    that a call through the dispatch costs (about 50 ns a tick each way); every other kind goes
-    through the dispatch. ``tests/perf`` checks that both give the same bits.
-    """
-    if kind == MASTER_IMPEDANCE:
-        master_impedance_step(t, state, inputs, p, dt, out)
-    else:
-        master_step(kind, t, state, inputs, p, dt, out)
-
-
-@njit(cache=True)
-def slave_control(kind, t, state, inputs, p, dt, out):
-    """:func:`~bilateral.controllers.dispatch.slave_step`, with the paper's controller called
-    directly (see :func:`master_control`)."""
-    if kind == SLAVE_SLIDING_MODE:
-        sliding_mode_step(t, state, inputs, p, dt, out)
-    else:
-        slave_step(kind, t, state, inputs, p, dt, out)
 
 
 @njit(cache=True)
@@ -180,31 +161,6 @@ def _rhs(alpha, y, tau_m, tau_s, par):
     return _dydt(y, qdd_m, qdd_s)
 
 
-@njit(cache=True)
-def _axpy(y, c, k):
-    """``y + c k`` for 12-tuples (the RK4 stage states)."""
-    return (y[0] + c * k[0], y[1] + c * k[1], y[2] + c * k[2], y[3] + c * k[3],
-            y[4] + c * k[4], y[5] + c * k[5], y[6] + c * k[6], y[7] + c * k[7],
-            y[8] + c * k[8], y[9] + c * k[9], y[10] + c * k[10], y[11] + c * k[11])
-
-
-@njit(cache=True)
-def _rk4_sum(y, c, k1, k2, k3, k4):
-    """``y + c (k1 + 2 k2 + 2 k3 + k4)`` for 12-tuples."""
-    return (y[0] + c * (k1[0] + 2.0 * k2[0] + 2.0 * k3[0] + k4[0]),
-            y[1] + c * (k1[1] + 2.0 * k2[1] + 2.0 * k3[1] + k4[1]),
-            y[2] + c * (k1[2] + 2.0 * k2[2] + 2.0 * k3[2] + k4[2]),
-            y[3] + c * (k1[3] + 2.0 * k2[3] + 2.0 * k3[3] + k4[3]),
-            y[4] + c * (k1[4] + 2.0 * k2[4] + 2.0 * k3[4] + k4[4]),
-            y[5] + c * (k1[5] + 2.0 * k2[5] + 2.0 * k3[5] + k4[5]),
-            y[6] + c * (k1[6] + 2.0 * k2[6] + 2.0 * k3[6] + k4[6]),
-            y[7] + c * (k1[7] + 2.0 * k2[7] + 2.0 * k3[7] + k4[7]),
-            y[8] + c * (k1[8] + 2.0 * k2[8] + 2.0 * k3[8] + k4[8]),
-            y[9] + c * (k1[9] + 2.0 * k2[9] + 2.0 * k3[9] + k4[9]),
-            y[10] + c * (k1[10] + 2.0 * k2[10] + 2.0 * k3[10] + k4[10]),
-            y[11] + c * (k1[11] + 2.0 * k2[11] + 2.0 * k3[11] + k4[11]))
-
-
 @njit(cache=True, error_model="numpy")
 def _lin3(a, c, b):
     """``a + c b`` for 3-tuples."""
@@ -226,9 +182,13 @@ def _stage_prep(q, theta):
     return tr, _factor(theta, tr)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _stage_qdd(prep_m, prep_s, qm, vm, qs, vs, alpha, tau_m, tau_s, par):
-    """Joint accelerations of both arms at an RK4 stage prepared by :func:`_stage_prep`."""
+    """Joint accelerations of both arms at an RK4 stage prepared by :func:`_stage_prep`.
+
+    Inlined (numba IR level) with :func:`_rk4_step` into the loop: passing the parameter tuples
+    through calls costs more than the work (about 8 % of a tick).
+    """
     kin_m, theta_m, xhome_m, kin_s, theta_s, xhome_s, inter = par
     tr_m, L_m = prep_m
     tr_s, L_s = prep_s
@@ -253,7 +213,7 @@ def _stage_qdd(prep_m, prep_s, qm, vm, qs, vs, alpha, tau_m, tau_s, par):
     return qdd_m, qdd_s
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _rk4_step(y, qdd1_m, qdd1_s, alpha_mid, alpha_end, h, h2, h6, tau_m, tau_s, par):
     """Stages 2-4 of one RK4 step of the 12-tuple ``y`` and the update; stage 1's joint
     accelerations ``qdd1_*`` are given.
@@ -440,7 +400,12 @@ def run_loop(n_steps, dt, substeps, log_every, max_speed, sing_tol, y0,
                 flat[base + COL_THETA + i] = mstate[i]
             for i in range(3):
                 flat[base + COL_XR + i] = mstate[6 + i]
-        master_control(mkind, t, mstate, min_, mp, dt, mout)
+        # the paper's controllers directly (see the module doc), every other kind through
+        # the dispatch
+        if mkind == MASTER_IMPEDANCE:
+            master_impedance_step_trig(t, mstate, min_, mp, dt, mout, tr_m)
+        else:
+            master_step(mkind, t, mstate, min_, mp, dt, mout)
         for i in range(3):
             buf_ms[slot, i] = xm[i]
             buf_ms[slot, 3 + i] = xdm[i]
@@ -458,7 +423,10 @@ def run_loop(n_steps, dt, substeps, log_every, max_speed, sing_tol, y0,
             sin_[15 + i] = buf_ms[rd, i]
             sin_[18 + i] = buf_ms[rd, 3 + i]
             sin_[21 + i] = buf_ms[rd, 6 + i]
-        slave_control(skind, t, sstate, sin_, sp, dt, sout)
+        if skind == SLAVE_SLIDING_MODE:
+            sliding_mode_step_trig(t, sstate, sin_, sp, dt, sout, tr_s)
+        else:
+            slave_step(skind, t, sstate, sin_, sp, dt, sout)
         slot = slot + 1 if slot + 1 < nbuf else 0
         # joint torques held over the tick
         tau_m = _jT(jac_m, (mout[0], mout[1], mout[2]))
@@ -548,3 +516,50 @@ def run_batch(n_workers, order, n_steps, dt, substeps, log_every, max_speed, sin
             t_fail_out[r] = t_fail
             for i in range(12):
                 y_last_out[r, i] = y_last[i]
+
+
+# ------------------------------------------------- the loop specialised to the paper's pair
+
+
+@njit(cache=True)
+def _not_the_papers_master(kind, t, state, inputs, p, dt, out):
+    raise ValueError("run_loop_paper runs only the paper's controller pair; use run_loop")
+
+
+@njit(cache=True)
+def _not_the_papers_slave(kind, t, state, inputs, p, dt, out):
+    raise ValueError("run_loop_paper runs only the paper's controller pair; use run_loop")
+
+
+def _respecialise(func, name, **rebind):
+    """A copy of the Python function ``func`` named ``name``, whose global names in ``rebind``
+    refer to other objects (numba resolves globals when it compiles, so the copy compiles
+    without ever touching what they referred to). Caches under its own name, in this file."""
+    func = getattr(func, "py_func", func)
+    scope = dict(func.__globals__)
+    scope.update(rebind)
+    out = types.FunctionType(func.__code__, scope, name, func.__defaults__, func.__closure__)
+    out.__qualname__ = name
+    out.__module__ = func.__module__
+    out.__doc__ = func.__doc__
+    return out
+
+
+# The paper's pair never reaches the dispatch, so a loop whose dispatch is a stub is the same
+# loop, bit for bit (tests/perf), and compiles without compiling every other controller the
+# dispatch knows (most of a cold start: tens of seconds as baselines are added).
+run_loop_paper = njit(cache=True)(_respecialise(
+    run_loop, "run_loop_paper", master_step=_not_the_papers_master,
+    slave_step=_not_the_papers_slave))
+run_batch_paper = njit(cache=True, parallel=True)(_respecialise(
+    run_batch, "run_batch_paper", run_loop=run_loop_paper))
+
+
+def is_paper_pair(master_kind: int, slave_kind: int) -> bool:
+    """True for the paper's controller pair, which :data:`run_loop_paper` runs."""
+    return int(master_kind) == MASTER_IMPEDANCE and int(slave_kind) == SLAVE_SLIDING_MODE
+
+
+def loop_for(master_kind: int, slave_kind: int):
+    """:data:`run_loop_paper` for the paper's pair, :func:`run_loop` for any other."""
+    return run_loop_paper if is_paper_pair(master_kind, slave_kind) else run_loop

@@ -11,7 +11,7 @@ import numpy as np
 from .controllers.build import build_controllers
 from .errors import SimulationDiverged
 from .interaction.models import Interaction
-from .loop import STATUS_MESSAGES, STATUS_OK, run_loop
+from .loop import STATUS_MESSAGES, STATUS_OK, loop_for
 from .robots.planar3r import SINGULARITY_TOL, Planar3R
 from .scenario import ArmSpec, Scenario, load_scenario
 from .trace import Trace
@@ -140,6 +140,7 @@ def simulate(scenario, *, raise_on_divergence: bool = False) -> Trace:
     run = pack_scenario(scenario)
     # every row up to ``rows`` is written by the loop; a diverged run is cut to ``rows``
     log = np.empty((run.n_rows, N_COLUMNS))
+    run_loop = loop_for(run.master_kind, run.slave_kind)
     t0 = time.perf_counter()
     rows, status, t_fail, y_last = run_loop(
         run.n_steps, run.dt, run.substeps, run.log_every, run.max_speed, SINGULARITY_TOL,

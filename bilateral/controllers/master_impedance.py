@@ -38,8 +38,8 @@ import numpy as np
 from numba import njit
 
 from ..errors import ParameterError
-from ..robots.planar3r_kernels import N_THETA
-from ..robots.task_space_kernels import task_regressor_tuple
+from ..robots.planar3r_kernels import N_THETA, arm_trig
+from ..robots.task_space_kernels import task_regressor_trig
 from ..validation import as_array, as_choice, as_matrix3
 
 ADAPTATIONS = ("off", "paper", "reference")
@@ -150,12 +150,12 @@ class MasterImpedance:
         return s
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _mv(p, off, x, i):
     return p[off + 3 * i] * x[0] + p[off + 3 * i + 1] * x[1] + p[off + 3 * i + 2] * x[2]
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def impedance_acceleration(p, xd, x_rel, force):
     """``M_d^-1 (force - B_d xd - K_d x_rel)`` with the packed master parameters, as a tuple.
 
@@ -177,12 +177,12 @@ def impedance_acceleration_into(p, xd, x_rel, force, out):
     out[2] = a2
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _vec3(a, off):
     return a[off], a[off + 1], a[off + 2]
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _y_dot(Y, t):
     """``Y @ t`` for an 18-tuple ``Y`` (shape (3, 6), row-major) and a 6-vector ``t``."""
     return (Y[0] * t[0] + Y[1] * t[1] + Y[2] * t[2] + Y[3] * t[3] + Y[4] * t[4] + Y[5] * t[5],
@@ -192,7 +192,7 @@ def _y_dot(Y, t):
             + Y[17] * t[5])
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _dot6(p, off, g):
     """``p[off:off + 6] @ g`` for a 6-tuple ``g``."""
     return (p[off] * g[0] + p[off + 1] * g[1] + p[off + 2] * g[2] + p[off + 3] * g[3]
@@ -206,19 +206,27 @@ def master_impedance_step(t, state, inputs, p, dt, out):
     ``state``: ``[0:6] theta_hat``, ``[6:9] x_r`` [m], ``[9:12] xd_r`` [m/s].
     Allocation-free: every intermediate is a float or a tuple.
     """
+    master_impedance_step_trig(t, state, inputs, p, dt, out,
+                               arm_trig(inputs[6], inputs[7], inputs[8]))
+
+
+@njit(cache=True)
+def master_impedance_step_trig(t, state, inputs, p, dt, out, trig):
+    """:func:`master_impedance_step` given ``trig = arm_trig(q_m)`` (the simulator has it from
+    its measurement); bit-identical."""
     x = _vec3(inputs, 0)
     xd = _vec3(inputs, 3)
-    q = _vec3(inputs, 6)
     qd = _vec3(inputs, 9)
     fh = _vec3(inputs, 12)
     xs = _vec3(inputs, 15)
     fe = _vec3(inputs, 18)
     kin = _vec3(p, _KIN)
     mode = int(p[_MODE])
+    theta = (state[0], state[1], state[2], state[3], state[4], state[5])
+    xr = _vec3(state, 6)
+    xdr = _vec3(state, 9)
     force = (fh[0] - fe[0], fh[1] - fe[1], fh[2] - fe[2])
     if mode == 2:
-        xr = _vec3(state, 6)
-        xdr = _vec3(state, 9)
         rel = (xr[0] - xs[0], xr[1] - xs[1], xr[2] - xs[2])
         xddr = impedance_acceleration(p, xdr, rel, force)
         e = (x[0] - xr[0], x[1] - xr[1], x[2] - xr[2])
@@ -227,32 +235,31 @@ def master_impedance_step(t, state, inputs, p, dt, out):
              xdr[2] - _mv(p, _LR, e, 2))
         a = (xddr[0] - _mv(p, _LR, ed, 0), xddr[1] - _mv(p, _LR, ed, 1),
              xddr[2] - _mv(p, _LR, ed, 2))
-        Y = task_regressor_tuple(q[0], q[1], q[2], qd[0], qd[1], qd[2], v[0], v[1], v[2],
-                                 a[0], a[1], a[2], kin)
+        Y = task_regressor_trig(trig, qd[0], qd[1], qd[2], v[0], v[1], v[2], a[0], a[1], a[2],
+                                kin)
         drive = (xd[0] - v[0], xd[1] - v[1], xd[2] - v[2])
-        yt = _y_dot(Y, (state[0], state[1], state[2], state[3], state[4], state[5]))
-        for i in range(3):
-            out[i] = yt[i] - _mv(p, _KDD, drive, i) - fh[i]
-            out[3 + i] = a[i]
+        yt = _y_dot(Y, theta)
+        f = (yt[0] - _mv(p, _KDD, drive, 0) - fh[0], yt[1] - _mv(p, _KDD, drive, 1) - fh[1],
+             yt[2] - _mv(p, _KDD, drive, 2) - fh[2])
         # reference model: semi-implicit Euler
-        for i in range(3):
-            state[9 + i] = xdr[i] + dt * xddr[i]
-        for i in range(3):
-            state[6 + i] = xr[i] + dt * state[9 + i]
+        nxdr = (xdr[0] + dt * xddr[0], xdr[1] + dt * xddr[1], xdr[2] + dt * xddr[2])
+        nxr = (xr[0] + dt * nxdr[0], xr[1] + dt * nxdr[1], xr[2] + dt * nxdr[2])
     else:
         rel = (x[0] - xs[0], x[1] - xs[1], x[2] - xs[2])
         a = impedance_acceleration(p, xd, rel, force)
-        Y = task_regressor_tuple(q[0], q[1], q[2], qd[0], qd[1], qd[2], xd[0], xd[1], xd[2],
-                                 a[0], a[1], a[2], kin)
-        yt = _y_dot(Y, (state[0], state[1], state[2], state[3], state[4], state[5]))
-        for i in range(3):
-            out[i] = yt[i] - fh[i]
-            out[3 + i] = a[i]
+        Y = task_regressor_trig(trig, qd[0], qd[1], qd[2], xd[0], xd[1], xd[2], a[0], a[1],
+                                a[2], kin)
+        yt = _y_dot(Y, theta)
+        f = (yt[0] - fh[0], yt[1] - fh[1], yt[2] - fh[2])
         drive = (xd[0] + _mv(p, _LAM, x, 0), xd[1] + _mv(p, _LAM, x, 1),
                  xd[2] + _mv(p, _LAM, x, 2))
-        for i in range(3):
-            state[6 + i] = x[i]
-            state[9 + i] = xd[i]
+        nxr = x
+        nxdr = xd
+    for i in range(3):
+        out[i] = f[i]
+        out[3 + i] = a[i]
+        state[6 + i] = nxr[i]
+        state[9 + i] = nxdr[i]
     if mode != 0:
         # theta_hat += -dt Gamma^-1 Y^T drive, then the optional projection onto the box
         g = (Y[0] * drive[0] + Y[6] * drive[1] + Y[12] * drive[2],
@@ -261,13 +268,14 @@ def master_impedance_step(t, state, inputs, p, dt, out):
              Y[3] * drive[0] + Y[9] * drive[1] + Y[15] * drive[2],
              Y[4] * drive[0] + Y[10] * drive[1] + Y[16] * drive[2],
              Y[5] * drive[0] + Y[11] * drive[1] + Y[17] * drive[2])
+        proj = p[_PROJ] != 0.0
         for k in range(N_THETA):
-            state[k] -= dt * _dot6(p, _GI + N_THETA * k, g)
-        if p[_PROJ] != 0.0:
-            for k in range(N_THETA):
+            th = theta[k] - dt * _dot6(p, _GI + N_THETA * k, g)
+            if proj:
                 lo = p[_TMIN + k]
                 hi = p[_TMAX + k]
-                if state[k] < lo:
-                    state[k] = lo
-                elif state[k] > hi:
-                    state[k] = hi
+                if th < lo:
+                    th = lo
+                elif th > hi:
+                    th = hi
+            state[k] = th

@@ -26,8 +26,8 @@ import numpy as np
 from numba import njit
 
 from ..errors import ParameterError
-from ..robots.planar3r_kernels import N_THETA
-from ..robots.task_space_kernels import task_regressor_tuple
+from ..robots.planar3r_kernels import N_THETA, arm_trig
+from ..robots.task_space_kernels import task_regressor_trig
 from ..validation import as_array, as_choice, as_matrix3
 
 SWITCHINGS = ("sign", "saturation")
@@ -100,7 +100,7 @@ class SlidingModeImpedance:
         return np.zeros(N_SLAVE_STATE)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _mv(p, off, x, i):
     return p[off + 3 * i] * x[0] + p[off + 3 * i + 1] * x[1] + p[off + 3 * i + 2] * x[2]
 
@@ -146,6 +146,14 @@ def sliding_mode_step(t, state, inputs, p, dt, out):
 
     ``state``: ``[0:3]`` the integral of eq. (7) [m/s]. Allocation-free.
     """
+    sliding_mode_step_trig(t, state, inputs, p, dt, out,
+                           arm_trig(inputs[6], inputs[7], inputs[8]))
+
+
+@njit(cache=True)
+def sliding_mode_step_trig(t, state, inputs, p, dt, out, trig):
+    """:func:`sliding_mode_step` given ``trig = arm_trig(q_s)`` (the simulator has it from its
+    measurement); bit-identical."""
     e = (inputs[0] - inputs[15], inputs[1] - inputs[16], inputs[2] - inputs[17])
     ed = (inputs[3] - inputs[18], inputs[4] - inputs[19], inputs[5] - inputs[20])
     fe = (inputs[12], inputs[13], inputs[14])
@@ -158,15 +166,11 @@ def sliding_mode_step(t, state, inputs, p, dt, out):
     s0 = ed[0] + state[0]
     s1 = ed[1] + state[1]
     s2 = ed[2] + state[2]
-    out[3] = s0
-    out[4] = s1
-    out[5] = s2
     u0 = inputs[21] - w[0] - p[_KG] * _switch(s0, sw_mode, phi)
     u1 = inputs[22] - w[1] - p[_KG + 1] * _switch(s1, sw_mode, phi)
     u2 = inputs[23] - w[2] - p[_KG + 2] * _switch(s2, sw_mode, phi)
-    Y = task_regressor_tuple(inputs[6], inputs[7], inputs[8], inputs[9], inputs[10],
-                             inputs[11], inputs[3], inputs[4], inputs[5], u0, u1, u2,
-                             (p[_KIN], p[_KIN + 1], p[_KIN + 2]))
+    Y = task_regressor_trig(trig, inputs[9], inputs[10], inputs[11], inputs[3], inputs[4],
+                            inputs[5], u0, u1, u2, (p[_KIN], p[_KIN + 1], p[_KIN + 2]))
     th = (p[_THETA], p[_THETA + 1], p[_THETA + 2], p[_THETA + 3], p[_THETA + 4], p[_THETA + 5])
     out[0] = (Y[0] * th[0] + Y[1] * th[1] + Y[2] * th[2] + Y[3] * th[3] + Y[4] * th[4]
               + Y[5] * th[5]) + fe[0]
@@ -174,5 +178,9 @@ def sliding_mode_step(t, state, inputs, p, dt, out):
               + Y[11] * th[5]) + fe[1]
     out[2] = (Y[12] * th[0] + Y[13] * th[1] + Y[14] * th[2] + Y[15] * th[3] + Y[16] * th[4]
               + Y[17] * th[5]) + fe[2]
-    for i in range(3):
-        state[i] += dt * w[i]
+    out[3] = s0
+    out[4] = s1
+    out[5] = s2
+    state[0] += dt * w[0]
+    state[1] += dt * w[1]
+    state[2] += dt * w[2]

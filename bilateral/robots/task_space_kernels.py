@@ -128,13 +128,9 @@ def _jT_row(j0, j1, j2, y):
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def task_regressor_tuple(q0, q1, q2, w0, w1, w2, v0, v1, v2, a0, a1, a2, kin):
-    """:func:`task_regressor_into` without scratch arrays: ``Y_x`` as an 18-tuple.
-
-    ``q`` [rad], ``w = qd`` [rad/s], task reference velocity ``v`` and acceleration ``a``;
-    returns ``Y_x[i, k]`` row-major, shape (3, 6), bit-identical to the array form.
-    """
-    s1, c1, s12, c12, s123, c123, s2, c2, s3, c3, s23, c23 = arm_trig(q0, q1, q2)
+def task_regressor_trig(trig, w0, w1, w2, v0, v1, v2, a0, a1, a2, kin):
+    """:func:`task_regressor_tuple` given ``trig = arm_trig(q)``."""
+    s1, c1, s12, c12, s123, c123, s2, c2, s3, c3, s23, c23 = trig
     _, _, j00, j01, j02, j10, j11, j12 = pose_jacobian_trig(kin, s1, c1, s12, c12, s123, c123)
     det, i00, i01, i02, i10, i11, i12, i20, i21, i22 = inv3(
         j00, j01, j02, j10, j11, j12, 1.0, 1.0, 1.0)
@@ -152,3 +148,13 @@ def task_regressor_tuple(q0, q1, q2, w0, w1, w2, v0, v1, v2, a0, a1, a2, kin):
     yq = regressor_trig(s2, c2, s3, c3, s23, c23, w0, w1, w2, r0, r1, r2, qdd0, qdd1, qdd2)
     return (_jT_row(i00, i10, i20, yq) + _jT_row(i01, i11, i21, yq)
             + _jT_row(i02, i12, i22, yq))
+
+
+@njit(cache=True, error_model="numpy")
+def task_regressor_tuple(q0, q1, q2, w0, w1, w2, v0, v1, v2, a0, a1, a2, kin):
+    """:func:`task_regressor_into` without scratch arrays: ``Y_x`` as an 18-tuple.
+
+    ``q`` [rad], ``w = qd`` [rad/s], task reference velocity ``v`` and acceleration ``a``;
+    returns ``Y_x[i, k]`` row-major, shape (3, 6), bit-identical to the array form.
+    """
+    return task_regressor_trig(arm_trig(q0, q1, q2), w0, w1, w2, v0, v1, v2, a0, a1, a2, kin)

@@ -20,10 +20,12 @@ from bilateral.controllers.dispatch import master_step, slave_step
 from bilateral.controllers.layout import (
     N_MASTER_IN, N_MASTER_OUT, N_MASTER_STATE, N_SLAVE_IN, N_SLAVE_OUT, N_SLAVE_STATE)
 from bilateral.controllers.master_impedance import (
-    impedance_acceleration, impedance_acceleration_into, master_impedance_step)
-from bilateral.controllers.slave_sliding_mode import sliding_mode_step, switch_function
+    impedance_acceleration, impedance_acceleration_into, master_impedance_step,
+    master_impedance_step_trig)
+from bilateral.controllers.slave_sliding_mode import (
+    sliding_mode_step, sliding_mode_step_trig, switch_function)
 from bilateral.interaction import models
-from bilateral.loop import master_control, plant_rhs_into, slave_control
+from bilateral.loop import plant_rhs_into
 from bilateral.robots import planar3r_kernels as k
 from bilateral.robots import task_space_kernels as ts
 from bilateral.robots.planar3r import SINGULARITY_TOL
@@ -155,9 +157,10 @@ def test_controllers_match_reference(name):
         ref_master_impedance_step(0.0, st_ref, mi, run.master_params, 1e-3, out_ref)
         master_impedance_step(0.0, st, mi, run.master_params, 1e-3, out)
         assert np.array_equal(out, out_ref) and np.array_equal(st, st_ref)
-        # the loop's direct call and the dispatch agree too
+        # the loop's direct call (given the measurement's sines and cosines) and the dispatch
         st2, out2 = mstate.copy(), np.empty(N_MASTER_OUT)
-        master_control(run.master_kind, 0.0, st2, mi, run.master_params, 1e-3, out2)
+        master_impedance_step_trig(0.0, st2, mi, run.master_params, 1e-3, out2,
+                                   k.arm_trig(*mi[6:9]))
         st3, out3 = mstate.copy(), np.empty(N_MASTER_OUT)
         master_step(run.master_kind, 0.0, st3, mi, run.master_params, 1e-3, out3)
         assert np.array_equal(out2, out) and np.array_equal(st2, st)
@@ -168,7 +171,8 @@ def test_controllers_match_reference(name):
         sliding_mode_step(0.0, st, si, run.slave_params, 1e-3, out)
         assert np.array_equal(out, out_ref) and np.array_equal(st, st_ref)
         st2, out2 = sstate + 0.01, np.empty(N_SLAVE_OUT)
-        slave_control(run.slave_kind, 0.0, st2, si, run.slave_params, 1e-3, out2)
+        sliding_mode_step_trig(0.0, st2, si, run.slave_params, 1e-3, out2,
+                               k.arm_trig(*si[6:9]))
         st3, out3 = sstate + 0.01, np.empty(N_SLAVE_OUT)
         slave_step(run.slave_kind, 0.0, st3, si, run.slave_params, 1e-3, out3)
         assert np.array_equal(out2, out) and np.array_equal(out3, out)
@@ -236,3 +240,35 @@ def test_diverging_variant_really_diverges():
     trace = bilateral.simulate(variant("diverges"))
     assert trace.status == "diverged" and "singularity" in trace.cause
     assert np.isfinite(trace.data).all()
+
+
+def _run(loop, scenario, master_kind=None):
+    r = pack_scenario(scenario)
+    log = np.empty((r.n_rows, N_COLUMNS))
+    out = loop(r.n_steps, r.dt, r.substeps, r.log_every, r.max_speed, SINGULARITY_TOL, r.y0,
+               r.kin_m, r.theta_m, r.xhome_m, r.kin_s, r.theta_s, r.xhome_s, r.inter,
+               r.master_kind if master_kind is None else master_kind, r.master_params,
+               r.master_state0.copy(), r.slave_kind, r.slave_params, r.slave_state0.copy(),
+               r.delay_steps, log)
+    return log[:out[0]], out
+
+
+@pytest.mark.parametrize("name", ["fig4", "delay", "diverges"])
+def test_paper_loop_equals_generic_loop(name):
+    # run_loop_paper is run_loop with the dispatch stubbed out: the same bits
+    from bilateral.loop import loop_for, run_loop, run_loop_paper
+
+    scenario = variant(name)
+    r = pack_scenario(scenario)
+    assert loop_for(r.master_kind, r.slave_kind) is run_loop_paper
+    a, out_a = _run(run_loop, scenario)
+    b, out_b = _run(run_loop_paper, scenario)
+    assert np.array_equal(a, b) and np.array_equal(out_a[3], out_b[3])
+    assert out_a[1] == out_b[1]
+
+
+def test_paper_loop_refuses_other_controllers():
+    from bilateral.loop import run_loop_paper
+
+    with pytest.raises(ValueError, match="runs only the paper's controller pair"):
+        _run(run_loop_paper, variant("fig4"), master_kind=99)

@@ -1,0 +1,108 @@
+"""Batches on every core: threads (``simulate_batch``) against processes, and linearity.
+
+* the one-core rate (``workers=1``) and the all-core rate of the same batch, alternated;
+* cost against the number of runs and against the duration;
+* the same batch through a ``ProcessPoolExecutor`` calling ``bilateral.simulate`` (each
+  worker imports the package and loads the compiled code from the cache), with and without
+  the pool's start-up.
+
+    python bench/batch_scaling.py [--quick]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import statistics
+import time
+
+
+def _runs(n: int, duration: float = 20.0):
+    import bilateral
+
+    # distinct runs of equal cost: the operator's damping varies
+    return [bilateral.load_scenario("paper-fig4", {"simulation.duration": duration,
+                                                   "interaction.alpha_m": 2.0 + 0.01 * i})
+            for i in range(n)]
+
+
+def _ticks(runs) -> int:
+    return sum(r.simulation.n_steps for r in runs)
+
+
+def _time_batch(runs, workers: int) -> float:
+    from bilateral.batch import simulate_batch
+
+    t0 = time.perf_counter()
+    traces = simulate_batch(runs, workers=workers)
+    wall = time.perf_counter() - t0
+    assert all(t.status == "ok" for t in traces)
+    return wall
+
+
+def _simulate_one(scenario):
+    import bilateral
+
+    return bilateral.simulate(scenario).status
+
+
+def _time_processes(runs, workers: int) -> tuple[float, float]:
+    from concurrent.futures import ProcessPoolExecutor
+
+    t0 = time.perf_counter()
+    with ProcessPoolExecutor(max_workers=workers) as pool:
+        list(pool.map(_simulate_one, runs[:workers]))  # start-up: import, load compiled code
+        t1 = time.perf_counter()
+        status = list(pool.map(_simulate_one, runs, chunksize=max(1, len(runs) // workers)))
+        t2 = time.perf_counter()
+    assert all(s == "ok" for s in status)
+    return t2 - t1, t2 - t0
+
+
+def main(argv=None) -> dict:
+    import numba
+
+    from bilateral.batch import default_workers
+
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--quick", action="store_true")
+    args = p.parse_args(argv)
+    cores = default_workers()
+    n_runs = 4 if args.quick else 16
+    rounds = 1 if args.quick else 5
+    runs = _runs(n_runs)
+    _time_batch(runs[:2], cores)  # compile or load
+    _time_batch(runs[:2], 1)
+    one, many = [], []
+    for _ in range(rounds):
+        one.append(_time_batch(runs, 1))
+        many.append(_time_batch(runs, cores))
+    ticks = _ticks(runs)
+    res = {
+        "cores": cores, "threading_layer": numba.threading_layer(), "runs": n_runs,
+        "rounds": rounds,
+        "ticks": ticks, "one_worker_ticks_per_s": ticks / statistics.median(one),
+        "all_workers_ticks_per_s": ticks / statistics.median(many),
+        "load_average": os.getloadavg(),
+    }
+    res["speedup"] = res["all_workers_ticks_per_s"] / res["one_worker_ticks_per_s"]
+    # linearity: per-run cost against the number of runs, per-tick cost against the duration
+    res["per_run_s"] = {}
+    for n in ((2, 4) if args.quick else (2, 4, 8, 16, 32)):
+        rs = _runs(n)
+        res["per_run_s"][n] = statistics.median(_time_batch(rs, cores) for _ in range(3)) / n
+    res["per_tick_us"] = {}
+    for d in ((2.0, 5.0) if args.quick else (5.0, 10.0, 20.0, 40.0)):
+        rs = _runs(2 * cores, d)
+        res["per_tick_us"][d] = (statistics.median(_time_batch(rs, cores) for _ in range(3))
+                                 / _ticks(rs) * 1e6)
+    steady, with_start = _time_processes(runs, cores)
+    res["processes_ticks_per_s"] = ticks / steady
+    res["processes_with_startup_ticks_per_s"] = ticks / with_start
+    print(json.dumps(res, indent=1, default=float))
+    return res
+
+
+if __name__ == "__main__":
+    main()

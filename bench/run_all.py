@@ -280,14 +280,13 @@ def render(r: dict, command: str) -> str:
       "anywhere (say, deriving `sin(q1 + q2)` by the addition formula) flips a sign of `S` "
       "some ticks later and the traces part by O(1).")
     w("")
-    w("### A numba pitfall")
+    w("### Compiled-code cache")
     w("")
-    w("numba's cache checks only the source file of the function it loads. A caller whose "
-      "callee lives in another file keeps its cached machine code, with the old callee inside, "
-      "after that file changes: `dispatch.master_step` cached before an edit of "
-      "`master_impedance.py` runs the old controller. After editing a kernel, clear the cache "
-      "(`make clean`, or remove `.numba_cache` and the `__pycache__/*.nbi` files) before "
-      "measuring or trusting results.")
+    w("numba's cache checks only the source file of the function it loads, so a caller whose "
+      "callee lives in another file would keep stale machine code after that file changed. "
+      "`bilateral/_numba_cache.py` keys the cache folder on a hash of every source file of "
+      "the package, so an edit means a fresh folder: one cold start, never stale code. The "
+      "cold start above is that case.")
     w("")
     w("## Rerun")
     w("")

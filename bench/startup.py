@@ -1,8 +1,9 @@
 """Start-up: ``bilateral run paper-fig4 --out DIR``, cold (empty compile cache) and warm.
 
-Each measurement is a fresh process with its own ``NUMBA_CACHE_DIR``: cold is the first run
-into an empty cache directory (everything compiles), warm the runs after it (everything loads
-from the cache). Also ``python -c "import bilateral"`` and the smallest simulate.
+Each measurement is a fresh process with its own cache folder (``NUMBA_CACHE_DIR`` and
+``BILATERAL_NUMBA_CACHE_BASE``, which ``bilateral`` keys on a hash of its sources): cold is the
+first run into an empty folder (everything compiles), warm the runs after it (everything loads
+from the cache). Also ``python -c "import bilateral"`` and an import plus one simulate.
 
     python bench/startup.py [--quick]
 """
@@ -31,6 +32,12 @@ def _timed(cmd, env) -> float:
     return time.perf_counter() - t0
 
 
+def _env(cache: Path) -> dict:
+    # bilateral/_numba_cache.py takes its base folder from BILATERAL_NUMBA_CACHE_BASE first
+    return dict(os.environ, NUMBA_CACHE_DIR=str(cache), BILATERAL_NUMBA_CACHE_BASE=str(cache),
+                MPLBACKEND="Agg")
+
+
 def _cli():
     exe = BIN / "bilateral"
     return [str(exe)] if exe.exists() else [sys.executable, "-m", "bilateral.cli.main"]
@@ -45,7 +52,7 @@ def measure(warm_reps: int = 3) -> dict:
             "run_with_figures": _cli() + ["run", "paper-fig4", "--force", "--out"],
         }
         for name, cmd in cases.items():
-            env = dict(os.environ, NUMBA_CACHE_DIR=str(work / f"cache-{name}"), MPLBACKEND="Agg")
+            env = _env(work / f"cache-{name}")
             res_dir = str(work / f"out-{name}")
             cold = _timed(cmd + [res_dir], env)
             # the cold run must have compiled (and cached) the loop: count what it cached
@@ -53,7 +60,7 @@ def measure(warm_reps: int = 3) -> dict:
             warm = [_timed(cmd + [res_dir], env) for _ in range(warm_reps)]
             out[name] = {"cold_s": cold, "warm_s": statistics.median(warm),
                          "functions_compiled_cold": cached}
-        env = dict(os.environ, NUMBA_CACHE_DIR=str(work / "cache-run_no_figures"))
+        env = _env(work / "cache-run_no_figures")
         imp = [_timed([sys.executable, "-c", "import bilateral"], env) for _ in range(warm_reps)]
         sim = [_timed([sys.executable, "-c", "import bilateral; bilateral.simulate('paper-fig4')"],
                       env) for _ in range(warm_reps)]

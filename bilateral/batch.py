@@ -16,6 +16,7 @@ from __future__ import annotations
 import time
 from collections.abc import Iterable
 
+import numba
 import numpy as np
 
 from .controllers.layout import N_MASTER_STATE, N_SLAVE_STATE
@@ -30,8 +31,6 @@ __all__ = ["simulate_batch", "default_workers", "log_bytes"]
 
 def default_workers() -> int:
     """Worker threads used when none are asked for: numba's thread count (the cores)."""
-    import numba
-
     return int(numba.config.NUMBA_NUM_THREADS)
 
 
@@ -64,8 +63,9 @@ def simulate_batch(scenarios: Iterable, workers: int | None = None, *,
     scenarios : iterable of Scenario, str or Path
         The runs (built-in names and TOML paths are loaded).
     workers : int, optional
-        Worker threads, >= 1; default :func:`default_workers` (every core). Runs are handed
-        out longest first, round robin, so that the workers finish together.
+        Worker threads, >= 1; default :func:`default_workers` (every core), which is also the
+        most that is used. Runs start longest first, each on the next free thread, so that
+        the threads finish together.
     raise_on_divergence : bool
         Raise :class:`~bilateral.errors.SimulationDiverged` for the first run (in input order)
         that diverged, instead of returning its trace marked ``status = "diverged"``.
@@ -96,7 +96,8 @@ def simulate_batch(scenarios: Iterable, workers: int | None = None, *,
         return []
     runs = [pack_scenario(s) for s in scenarios]
     n = len(runs)
-    workers = int(min(workers, n))
+    # numba's threads exist up front (NUMBA_NUM_THREADS, the cores by default)
+    workers = int(min(workers, n, default_workers()))
     n_rows = np.array([r.n_rows for r in runs], dtype=np.int64)
     log_start = np.zeros(n + 1, dtype=np.int64)
     np.cumsum(n_rows, out=log_start[1:])
@@ -113,16 +114,23 @@ def simulate_batch(scenarios: Iterable, workers: int | None = None, *,
     y_last = np.empty((n, 12))
     paper = all(is_paper_pair(r.master_kind, r.slave_kind) for r in runs)
     kernel = run_batch_paper if paper else run_batch
+    args = (order, n_steps, _stack(runs, "dt"), _stack(runs, "substeps", np.int64),
+            _stack(runs, "log_every", np.int64), _stack(runs, "max_speed"), SINGULARITY_TOL,
+            _stack(runs, "y0"), _stack(runs, "kin_m"), _stack(runs, "theta_m"),
+            _stack(runs, "xhome_m"), _stack(runs, "kin_s"), _stack(runs, "theta_s"),
+            _stack(runs, "xhome_s"), _stack(runs, "inter"),
+            _stack(runs, "master_kind", np.int64), mp, mp_len, mstate,
+            _stack(runs, "slave_kind", np.int64), sp, sp_len, sstate,
+            _stack(runs, "delay_steps", np.int64), log, log_start, rows, status, t_fail, y_last)
+    threads = numba.get_num_threads()
     t0 = time.perf_counter()
-    kernel(workers, order, n_steps, _stack(runs, "dt"), _stack(runs, "substeps", np.int64),
-              _stack(runs, "log_every", np.int64), _stack(runs, "max_speed"), SINGULARITY_TOL,
-              _stack(runs, "y0"), _stack(runs, "kin_m"), _stack(runs, "theta_m"),
-              _stack(runs, "xhome_m"), _stack(runs, "kin_s"), _stack(runs, "theta_s"),
-              _stack(runs, "xhome_s"), _stack(runs, "inter"),
-              _stack(runs, "master_kind", np.int64), mp, mp_len, mstate,
-              _stack(runs, "slave_kind", np.int64), sp, sp_len, sstate,
-              _stack(runs, "delay_steps", np.int64), log, log_start, rows, status, t_fail,
-              y_last)
+    try:
+        numba.set_num_threads(workers)
+        # chunks of one run: a free thread takes the next run (dynamic load balancing)
+        with numba.parallel_chunksize(1):
+            kernel(*args)
+    finally:
+        numba.set_num_threads(threads)
     wall = time.perf_counter() - t0
     # ticks each run executed (a diverged run stopped at t_fail)
     ticks = np.where(status == 0, n_steps,

@@ -489,33 +489,32 @@ def run_loop(n_steps, dt, substeps, log_every, max_speed, sing_tol, y0,
 
 
 @njit(cache=True, parallel=True)
-def run_batch(n_workers, order, n_steps, dt, substeps, log_every, max_speed, sing_tol, y0,
+def run_batch(order, n_steps, dt, substeps, log_every, max_speed, sing_tol, y0,
               kin_m, theta_m, xhome_m, kin_s, theta_s, xhome_s, inter,
               mkind, mp, mp_len, mstate, skind, sp, sp_len, sstate, delay_steps,
               log, log_start, rows_out, status_out, t_fail_out, y_last_out):
-    """Run many closed loops in one call, on ``n_workers`` threads.
+    """Run many closed loops in one call, over numba's threads (a ``prange`` over runs).
 
     Run ``r`` has the scalars ``n_steps[r]``, ``dt[r]``, ... and the rows ``y0[r]``,
     ``kin_m[r]``, ... of the 2-D parameter arrays (``mp[r, :mp_len[r]]``: controller
     parameters of varying length); it logs into ``log[log_start[r]:log_start[r + 1]]`` and
-    its controller states ``mstate[r]``, ``sstate[r]`` are updated in place. Worker ``w`` runs
-    ``order[w], order[w + n_workers], ...`` one after the other (``order`` longest first
-    balances the load). Writes ``rows_out``, ``status_out``, ``t_fail_out``, ``y_last_out``.
+    its controller states ``mstate[r]``, ``sstate[r]`` are updated in place. Runs start in the
+    order ``order`` (longest first: with a chunk size of 1, see :func:`bilateral.simulate_batch`,
+    each thread takes the next run when it is free, which balances the load). Writes
+    ``rows_out``, ``status_out``, ``t_fail_out``, ``y_last_out``.
     """
-    n_runs = order.shape[0]
-    for w in prange(n_workers):
-        for j in range(w, n_runs, n_workers):
-            r = order[j]
-            rows, status, t_fail, y_last = run_loop(
-                n_steps[r], dt[r], substeps[r], log_every[r], max_speed[r], sing_tol, y0[r],
-                kin_m[r], theta_m[r], xhome_m[r], kin_s[r], theta_s[r], xhome_s[r], inter[r],
-                mkind[r], mp[r, :mp_len[r]], mstate[r], skind[r], sp[r, :sp_len[r]], sstate[r],
-                delay_steps[r], log[log_start[r]:log_start[r + 1]])
-            rows_out[r] = rows
-            status_out[r] = status
-            t_fail_out[r] = t_fail
-            for i in range(12):
-                y_last_out[r, i] = y_last[i]
+    for j in prange(order.shape[0]):
+        r = order[j]
+        rows, status, t_fail, y_last = run_loop(
+            n_steps[r], dt[r], substeps[r], log_every[r], max_speed[r], sing_tol, y0[r],
+            kin_m[r], theta_m[r], xhome_m[r], kin_s[r], theta_s[r], xhome_s[r], inter[r],
+            mkind[r], mp[r, :mp_len[r]], mstate[r], skind[r], sp[r, :sp_len[r]], sstate[r],
+            delay_steps[r], log[log_start[r]:log_start[r + 1]])
+        rows_out[r] = rows
+        status_out[r] = status
+        t_fail_out[r] = t_fail
+        for i in range(12):
+            y_last_out[r, i] = y_last[i]
 
 
 # ------------------------------------------------- the loop specialised to the paper's pair

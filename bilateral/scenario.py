@@ -666,7 +666,7 @@ def _format_error(err: dict) -> str:
         msg = msg[len("Value error, "):]
         head = msg.split(": ", 1)[0]
         model = _model_for(loc) if loc else Scenario
-        if model is not None and head.split(".")[0] in model.model_fields:
+        if model is not None and " " not in head and head.split(".")[0] in model.model_fields:
             # a model-level check that names its own field, relative to the model
             return f"{path}.{msg}" if loc else msg
         return f"{path}: {msg}"

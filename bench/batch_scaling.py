@@ -1,10 +1,10 @@
 """Batches on every core: threads (``simulate_batch``) against processes, and linearity.
 
-* the one-core rate (``workers=1``) and the all-core rate of the same batch, alternated;
-* cost against the number of runs and against the duration;
-* the same batch through a ``ProcessPoolExecutor`` calling ``bilateral.simulate`` (each
-  worker imports the package and loads the compiled code from the cache), with and without
-  the pool's start-up.
+* the one-core rate (``workers=1``) and the all-core rate of the same batch, the same runs
+  through a ``ProcessPoolExecutor`` calling ``bilateral.simulate`` (each worker imports the
+  package and loads the compiled code from the cache once), and one ``simulate`` after
+  another, alternated round by round;
+* cost against the number of runs and against the duration.
 
     python bench/batch_scaling.py [--quick]
 """
@@ -16,6 +16,7 @@ import json
 import os
 import statistics
 import time
+from concurrent.futures import ProcessPoolExecutor
 
 
 def _runs(n: int, duration: float = 20.0):
@@ -47,17 +48,21 @@ def _simulate_one(scenario):
     return bilateral.simulate(scenario).status
 
 
-def _time_processes(runs, workers: int) -> tuple[float, float]:
-    from concurrent.futures import ProcessPoolExecutor
+def _time_pool(pool, runs, workers: int) -> float:
+    t0 = time.perf_counter()
+    status = list(pool.map(_simulate_one, runs, chunksize=max(1, len(runs) // workers)))
+    wall = time.perf_counter() - t0
+    assert all(x == "ok" for x in status)
+    return wall
+
+
+def _time_serial(runs) -> float:
+    import bilateral
 
     t0 = time.perf_counter()
-    with ProcessPoolExecutor(max_workers=workers) as pool:
-        list(pool.map(_simulate_one, runs[:workers]))  # start-up: import, load compiled code
-        t1 = time.perf_counter()
-        status = list(pool.map(_simulate_one, runs, chunksize=max(1, len(runs) // workers)))
-        t2 = time.perf_counter()
-    assert all(s == "ok" for s in status)
-    return t2 - t1, t2 - t0
+    for r in runs:
+        bilateral.simulate(r)
+    return time.perf_counter() - t0
 
 
 def main(argv=None) -> dict:
@@ -70,23 +75,42 @@ def main(argv=None) -> dict:
     args = p.parse_args(argv)
     cores = default_workers()
     n_runs = 4 if args.quick else 16
-    rounds = 1 if args.quick else 5
+    rounds = 1 if args.quick else 7
     runs = _runs(n_runs)
     _time_batch(runs[:2], cores)  # compile or load
     _time_batch(runs[:2], 1)
-    one, many = [], []
-    for _ in range(rounds):
-        one.append(_time_batch(runs, 1))
-        many.append(_time_batch(runs, cores))
+    _time_serial(runs[:2])
+    t0 = time.perf_counter()
+    pool = ProcessPoolExecutor(max_workers=cores)
+    list(pool.map(_simulate_one, runs[:cores]))  # start-up: import, load compiled code
+    pool_start = time.perf_counter() - t0
+    # the four measurements alternate within each round: the machine is shared, and its
+    # load changes from one second to the next; ratios are taken within a round
+    rec = {"one": [], "all": [], "processes": [], "serial": []}
+    try:
+        for _ in range(rounds):
+            rec["one"].append(_time_batch(runs, 1))
+            rec["all"].append(_time_batch(runs, cores))
+            rec["processes"].append(_time_pool(pool, runs, cores))
+            rec["serial"].append(_time_serial(runs))
+    finally:
+        pool.shutdown()
     ticks = _ticks(runs)
+    med = {k: statistics.median(v) for k, v in rec.items()}
     res = {
         "cores": cores, "threading_layer": numba.threading_layer(), "runs": n_runs,
-        "rounds": rounds,
-        "ticks": ticks, "one_worker_ticks_per_s": ticks / statistics.median(one),
-        "all_workers_ticks_per_s": ticks / statistics.median(many),
+        "rounds": rounds, "ticks": ticks,
+        "one_worker_ticks_per_s": ticks / med["one"],
+        "all_workers_ticks_per_s": ticks / med["all"],
+        "serial_simulate_ticks_per_s": ticks / med["serial"],
+        "processes_ticks_per_s": ticks / med["processes"],
+        "processes_with_startup_ticks_per_s": ticks / (med["processes"] + pool_start),
+        "speedup_per_round": [a / b for a, b in zip(rec["one"], rec["all"])],
         "load_average": os.getloadavg(),
     }
-    res["speedup"] = res["all_workers_ticks_per_s"] / res["one_worker_ticks_per_s"]
+    res["speedup"] = statistics.median(res["speedup_per_round"])
+    res["process_speedup"] = statistics.median(
+        a / b for a, b in zip(rec["one"], rec["processes"]))
     # linearity: per-run cost against the number of runs, per-tick cost against the duration
     res["per_run_s"] = {}
     for n in ((2, 4) if args.quick else (2, 4, 8, 16, 32)):
@@ -97,9 +121,6 @@ def main(argv=None) -> dict:
         rs = _runs(2 * cores, d)
         res["per_tick_us"][d] = (statistics.median(_time_batch(rs, cores) for _ in range(3))
                                  / _ticks(rs) * 1e6)
-    steady, with_start = _time_processes(runs, cores)
-    res["processes_ticks_per_s"] = ticks / steady
-    res["processes_with_startup_ticks_per_s"] = ticks / with_start
     print(json.dumps(res, indent=1, default=float))
     return res
 

@@ -195,26 +195,32 @@ def render(r: dict, command: str) -> str:
     w("")
     w(f"`bench/batch_scaling.py`: {b['runs']} runs of `paper-fig4` (20 s each), "
       f"`simulate_batch(runs, workers=...)`, numba `prange` over worker threads "
-      f"(threading layer `{b['threading_layer']}`), alternated {b.get('rounds', 5)} times.")
+      f"(threading layer `{b['threading_layer']}`), {b['rounds']} rounds.")
     w("")
-    w("| | ticks/s | ratio |")
+    w("| | ticks/s | ratio to 1 worker (median of the rounds' ratios) |")
     w("| --- | ---: | ---: |")
-    w(f"| 1 worker | {_f(b['one_worker_ticks_per_s'])} | 1 |")
-    w(f"| {b['cores']} workers (threads) | {_f(b['all_workers_ticks_per_s'])} | "
-      f"{_f(b['speedup'], 3)} |")
+    w(f"| `simulate` one after another | {_f(b['serial_simulate_ticks_per_s'])} | |")
+    w(f"| `simulate_batch`, 1 worker | {_f(b['one_worker_ticks_per_s'])} | 1 |")
+    w(f"| `simulate_batch`, {b['cores']} workers (threads) | "
+      f"{_f(b['all_workers_ticks_per_s'])} | {_f(b['speedup'], 3)} |")
     w(f"| {b['cores']} processes (`ProcessPoolExecutor`, warm pool) | "
-      f"{_f(b['processes_ticks_per_s'])} | "
-      f"{_f(b['processes_ticks_per_s'] / b['one_worker_ticks_per_s'], 3)} |")
+      f"{_f(b['processes_ticks_per_s'])} | {_f(b['process_speedup'], 3)} |")
     w(f"| {b['cores']} processes, pool start-up included | "
-      f"{_f(b['processes_with_startup_ticks_per_s'])} | "
-      f"{_f(b['processes_with_startup_ticks_per_s'] / b['one_worker_ticks_per_s'], 3)} |")
+      f"{_f(b['processes_with_startup_ticks_per_s'])} | |")
+    w("")
+    w("Ratios, round by round: " + ", ".join(_f(x, 3) for x in b["speedup_per_round"]) + ".")
     w("")
     w("Cost is linear in the number of runs (seconds per run, at "
       f"{b['cores']} workers: " + ", ".join(f"{k} runs {_f(v, 3)}"
                                           for k, v in b["per_run_s"].items()) +
       ") and in the duration (microseconds per tick: " +
       ", ".join(f"{_f(k)} s {_f(v, 3)}" for k, v in b["per_tick_us"].items()) + "). "
-      "Threads win over processes: nothing to start, import or pickle back.")
+      "Threads need no start-up and hand the traces back without copying; a process pool "
+      "pays the import and the loading of the compiled code in every worker (the start-up "
+      "row) and pickles every trace back (here the benchmark returns only the status). "
+      "`simulate_batch` writes all traces into one buffer allocated per call; on this "
+      "virtual machine first-touching fresh memory costs up to 3 ms per MB, which is part of "
+      "the round-to-round spread above.")
     w("")
     w("## Start-up")
     w("")

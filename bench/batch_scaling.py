@@ -105,12 +105,14 @@ def main(argv=None) -> dict:
         "serial_simulate_ticks_per_s": ticks / med["serial"],
         "processes_ticks_per_s": ticks / med["processes"],
         "processes_with_startup_ticks_per_s": ticks / (med["processes"] + pool_start),
-        "speedup_per_round": [a / b for a, b in zip(rec["one"], rec["all"])],
+        # the one-core rate of a round: the faster of one worker and one run after another
+        "speedup_per_round": [min(a, c) / b for a, b, c in
+                              zip(rec["one"], rec["all"], rec["serial"])],
         "load_average": os.getloadavg(),
     }
     res["speedup"] = statistics.median(res["speedup_per_round"])
     res["process_speedup"] = statistics.median(
-        a / b for a, b in zip(rec["one"], rec["processes"]))
+        min(a, c) / b for a, b, c in zip(rec["one"], rec["processes"], rec["serial"]))
     # linearity: per-run cost against the number of runs, per-tick cost against the duration
     res["per_run_s"] = {}
     for n in ((2, 4) if args.quick else (2, 4, 8, 16, 32)):

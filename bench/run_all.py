@@ -197,10 +197,10 @@ def render(r: dict, command: str) -> str:
       f"`simulate_batch(runs, workers=...)`, numba `prange` over worker threads "
       f"(threading layer `{b['threading_layer']}`), {b['rounds']} rounds.")
     w("")
-    w("| | ticks/s | ratio to 1 worker (median of the rounds' ratios) |")
+    w("| | ticks/s | ratio to one core (median of the rounds' ratios) |")
     w("| --- | ---: | ---: |")
     w(f"| `simulate` one after another | {_f(b['serial_simulate_ticks_per_s'])} | |")
-    w(f"| `simulate_batch`, 1 worker | {_f(b['one_worker_ticks_per_s'])} | 1 |")
+    w(f"| `simulate_batch`, 1 worker | {_f(b['one_worker_ticks_per_s'])} | |")
     w(f"| `simulate_batch`, {b['cores']} workers (threads) | "
       f"{_f(b['all_workers_ticks_per_s'])} | {_f(b['speedup'], 3)} |")
     w(f"| {b['cores']} processes (`ProcessPoolExecutor`, warm pool) | "
@@ -208,7 +208,9 @@ def render(r: dict, command: str) -> str:
     w(f"| {b['cores']} processes, pool start-up included | "
       f"{_f(b['processes_with_startup_ticks_per_s'])} | |")
     w("")
-    w("Ratios, round by round: " + ", ".join(_f(x, 3) for x in b["speedup_per_round"]) + ".")
+    w("The one-core rate of a round is the faster of its one-worker batch and its runs one "
+      "after another. Ratios, round by round: "
+      + ", ".join(_f(x, 3) for x in b["speedup_per_round"]) + ".")
     w("")
     w("Cost is linear in the number of runs (seconds per run, at "
       f"{b['cores']} workers: " + ", ".join(f"{k} runs {_f(v, 3)}"
@@ -263,8 +265,8 @@ def render(r: dict, command: str) -> str:
     w("A one-hour run at 1 kHz logging every tick would need 1.5 GB for its trace; with "
       "`simulation.log_every = 100` it needs 15 MB (100 Hz is still 50 samples per period of "
       "the fastest dynamics in the paper's scenarios). `bilateral batch` splits a sweep into "
-      "chunks whose traces fit `--max-memory` (512 MB by default) and keeps only one metrics "
-      "row per run.")
+      "chunks whose traces fit `--max-memory` (32 MB by default, so that one chunk reuses "
+      "the memory of the last) and keeps only one metrics row per run.")
     w("")
     w("## How the loop is fast, and stays exact")
     w("")

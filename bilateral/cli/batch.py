@@ -1,10 +1,12 @@
 """``bilateral batch SCENARIO... [--set K=V] [--sweep K=V1,V2,...] --out DIR``: many runs.
 
 Every scenario given is combined with every point of the sweep grid (the Cartesian product of
-the ``--sweep`` keys); ``--set`` applies to all runs. The runs execute in one compiled call on
+the ``--sweep`` keys); ``--set`` applies to all runs. The runs execute in compiled calls on
 every core (:func:`bilateral.simulate_batch`), in chunks whose logged traces fit
-``--max-memory``; one metrics row per run goes to ``DIR/batch.csv``, in run order, and the
-runs' resolved settings to ``DIR/batch.json``. Both are written atomically, ``batch.csv`` last.
+``--max-memory`` (a run larger than that is a chunk of its own) and whose length is a multiple
+of the worker count where it can be; one metrics row per run goes to ``DIR/batch.csv``, in run
+order, and the runs' resolved settings to ``DIR/batch.json``. Both are written atomically,
+``batch.csv`` last.
 
 Exit status: 0 when every run finished (diverged runs are results, marked in the ``status``
 column), 3 with ``--fail-on-divergence`` if any diverged, 2 for bad input.
@@ -18,6 +20,13 @@ import itertools
 import json
 import sys
 from pathlib import Path
+
+# Chunks of at most 32 MB of traces reuse the same memory from one chunk to the next: the C
+# allocator keeps freed blocks up to 32 MB (glibc's largest mmap threshold) for reuse, while
+# larger ones go back to the system and return as fresh pages, whose first touch can cost
+# more than the simulation (measured: 32 runs of paper-fig4 in 1.5 s at 32 MB, 2.4-4 s at
+# 512 MB, on the project's 2-core virtual machines).
+DEFAULT_CHUNK_MB = 32.0
 
 SWEEP_HELP = ("vary a scenario value over a list, e.g. --sweep controllers.slave.k_g=1,2,4 "
               "(values are TOML: 1e-3, \"sign\", [1, 2, 3]); several --sweep form a grid")
@@ -42,9 +51,9 @@ def register(sub) -> None:
     p.add_argument("--out", required=True, help="results folder (batch.csv, batch.json)")
     p.add_argument("--workers", type=int, default=None,
                    help="worker threads (default: every core)")
-    p.add_argument("--max-memory", type=float, default=512.0, metavar="MB",
+    p.add_argument("--max-memory", type=float, default=DEFAULT_CHUNK_MB, metavar="MB",
                    help="memory for the logged traces of one chunk of runs [MB] "
-                        "(default 512; see simulation.log_every)")
+                        f"(default {DEFAULT_CHUNK_MB:g}; see simulation.log_every)")
     p.add_argument("--force", action="store_true", help="overwrite an earlier batch.csv")
     p.add_argument("--fail-on-divergence", action="store_true",
                    help="exit with status 3 if any run diverged")
@@ -109,19 +118,21 @@ def build_runs(sources, overrides, sweeps) -> list[tuple[str, dict, object]]:
     return runs
 
 
-def _chunks(runs, max_bytes: float):
+def _chunks(runs, max_bytes: float, workers: int):
+    """Consecutive runs whose traces fit ``max_bytes``, trimmed to a multiple of ``workers``
+    (so that no thread idles at the end of a chunk) unless that would leave fewer."""
     from ..batch import log_bytes
 
-    chunk, size = [], 0
-    for item in runs:
-        b = log_bytes(item[2])
-        if chunk and size + b > max_bytes:
-            yield chunk
-            chunk, size = [], 0
-        chunk.append(item)
-        size += b
-    if chunk:
-        yield chunk
+    i = 0
+    while i < len(runs):
+        j, size = i, 0
+        while j < len(runs) and (j == i or size + log_bytes(runs[j][2]) <= max_bytes):
+            size += log_bytes(runs[j][2])
+            j += 1
+        if j - i > workers and j < len(runs):
+            j = i + (j - i) // workers * workers
+        yield runs[i:j]
+        i = j
 
 
 def _row(index, source, point, keys, scenario, metrics) -> dict:
@@ -160,8 +171,11 @@ def run(args) -> int:
         (out / "batch.csv").unlink()  # until this batch completes, the folder holds no result
     keys = [k for k, _ in sweeps]
     rows, index = [], 0
-    for chunk in _chunks(runs, args.max_memory * 1e6):
-        traces = simulate_batch([sc for _, _, sc in chunk], workers=args.workers)
+    from ..batch import default_workers
+
+    workers = min(args.workers or default_workers(), default_workers())
+    for chunk in _chunks(runs, args.max_memory * 1e6, workers):
+        traces = simulate_batch([sc for _, _, sc in chunk], workers=workers)
         for (source, point, scenario), trace in zip(chunk, traces):
             rows.append(_row(index, source, point, keys, scenario, compute_metrics(trace)))
             index += 1

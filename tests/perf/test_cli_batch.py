@@ -104,3 +104,15 @@ def test_split_values_respects_brackets_and_quotes():
     assert parse_sweeps(["x.y=[1, 2],[3, 4]"]) == [("x.y", [[1, 2], [3, 4]])]
     with pytest.raises(ScenarioError, match="expected key=v1,v2"):
         parse_sweeps(["x.y="])
+
+
+def test_chunks_fit_the_budget_in_multiples_of_the_workers():
+    from bilateral.cli.batch import _chunks
+
+    sc = load_scenario("paper-fig4")  # 20,000 rows: 8.32 MB of trace
+    runs = [(i, {}, sc) for i in range(7)]
+    # 32 MB holds 3 runs; trimmed to 2 (one per worker) except the last chunk
+    assert [len(c) for c in _chunks(runs, 32e6, 2)] == [2, 2, 3]
+    assert [len(c) for c in _chunks(runs, 1e3, 2)] == [1] * 7  # a run is never split
+    assert [len(c) for c in _chunks(runs, 1e9, 2)] == [7]
+    assert [r[0] for c in _chunks(runs, 32e6, 2) for r in c] == list(range(7))

@@ -19,11 +19,12 @@ import time
 from concurrent.futures import ProcessPoolExecutor
 
 
-def _runs(n: int, duration: float = 20.0):
+def _runs(n: int, duration: float = 20.0, log_every: int = 1):
     import bilateral
 
     # distinct runs of equal cost: the operator's damping varies
     return [bilateral.load_scenario("paper-fig4", {"simulation.duration": duration,
+                                                   "simulation.log_every": log_every,
                                                    "interaction.alpha_m": 2.0 + 0.01 * i})
             for i in range(n)]
 
@@ -86,13 +87,19 @@ def main(argv=None) -> dict:
     pool_start = time.perf_counter() - t0
     # the four measurements alternate within each round: the machine is shared, and its
     # load changes from one second to the next; ratios are taken within a round
-    rec = {"one": [], "all": [], "processes": [], "serial": []}
+    rec = {"one": [], "all": [], "processes": [], "serial": [], "one_dec": [], "all_dec": []}
+    # the same runs logging every 1000th tick: the batch's compute alone, without writing
+    # (and first touching) 416 bytes of fresh trace per tick
+    decimated = _runs(n_runs, log_every=1000)
+    _time_batch(decimated[:2], cores)
     try:
         for _ in range(rounds):
             rec["one"].append(_time_batch(runs, 1))
             rec["all"].append(_time_batch(runs, cores))
             rec["processes"].append(_time_pool(pool, runs, cores))
             rec["serial"].append(_time_serial(runs))
+            rec["one_dec"].append(_time_batch(decimated, 1))
+            rec["all_dec"].append(_time_batch(decimated, cores))
     finally:
         pool.shutdown()
     ticks = _ticks(runs)
@@ -111,6 +118,10 @@ def main(argv=None) -> dict:
         "load_average": os.getloadavg(),
     }
     res["speedup"] = statistics.median(res["speedup_per_round"])
+    res["decimated_one_worker_ticks_per_s"] = ticks / med["one_dec"]
+    res["decimated_all_workers_ticks_per_s"] = ticks / med["all_dec"]
+    res["decimated_speedup"] = statistics.median(
+        a / b for a, b in zip(rec["one_dec"], rec["all_dec"]))
     res["process_speedup"] = statistics.median(
         min(a, c) / b for a, b, c in zip(rec["one"], rec["processes"], rec["serial"]))
     # linearity: per-run cost against the number of runs, per-tick cost against the duration

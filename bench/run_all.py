@@ -108,9 +108,9 @@ def render(r: dict, command: str) -> str:
     w(f"- **{_f(r_ivp)}x** the rate of the same closed loop as a `solve_ivp` (RK45, rtol 1e-6) "
       f"right-hand side in numpy, and **{_f(r_mj)}x** the same controllers in Python driving "
       f"two MuJoCo arms with `mj_step`. Goals: 100x and 30x.")
-    w(f"- Batches: {_f(b['speedup'], 3)}x the one-core rate on {b['cores']} cores "
-      f"(goal 1.8x; load average during the measurement "
-      f"{', '.join(_f(x, 2) for x in b['load_average'])}).")
+    w(f"- Batches: {_f(b['speedup'], 3)}x the one-core rate on {b['cores']} cores logging "
+      f"every tick, {_f(b['decimated_speedup'], 3)}x logging every 1000th (goal 1.8x; load "
+      f"average during the measurement {', '.join(_f(x, 2) for x in b['load_average'])}).")
     w("- Start-up of `bilateral run paper-fig4 --out DIR`: warm "
       f"{_f(st['run_no_figures']['warm_s'])} s "
       f"without figures, {_f(st['run_with_figures']['warm_s'])} s with; cold "
@@ -207,6 +207,11 @@ def render(r: dict, command: str) -> str:
       f"{_f(b['processes_ticks_per_s'])} | {_f(b['process_speedup'], 3)} |")
     w(f"| {b['cores']} processes, pool start-up included | "
       f"{_f(b['processes_with_startup_ticks_per_s'])} | |")
+    w(f"| `simulate_batch`, 1 worker, `log_every = 1000` | "
+      f"{_f(b['decimated_one_worker_ticks_per_s'])} | |")
+    w(f"| `simulate_batch`, {b['cores']} workers, `log_every = 1000` | "
+      f"{_f(b['decimated_all_workers_ticks_per_s'])} | {_f(b['decimated_speedup'], 3)} "
+      "(to its 1 worker) |")
     w("")
     w("The one-core rate of a round is the faster of its one-worker batch and its runs one "
       "after another. Ratios, round by round: "

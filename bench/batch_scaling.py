@@ -44,26 +44,30 @@ def _time_batch(runs, workers: int) -> float:
 
 
 def _simulate_one(scenario):
+    """One run in a pool worker; its trace comes back (pickled), as the batch's do."""
     import bilateral
 
-    return bilateral.simulate(scenario).status
+    trace = bilateral.simulate(scenario)
+    return trace.status, trace.data
 
 
 def _time_pool(pool, runs, workers: int) -> float:
     t0 = time.perf_counter()
-    status = list(pool.map(_simulate_one, runs, chunksize=max(1, len(runs) // workers)))
+    out = list(pool.map(_simulate_one, runs, chunksize=max(1, len(runs) // workers)))
     wall = time.perf_counter() - t0
-    assert all(x == "ok" for x in status)
+    assert all(status == "ok" for status, _ in out)
     return wall
 
 
 def _time_serial(runs) -> float:
+    """One ``simulate`` after another, keeping every trace (as a batch returns them all)."""
     import bilateral
 
     t0 = time.perf_counter()
-    for r in runs:
-        bilateral.simulate(r)
-    return time.perf_counter() - t0
+    traces = [bilateral.simulate(r) for r in runs]
+    wall = time.perf_counter() - t0
+    assert all(t.status == "ok" for t in traces)
+    return wall
 
 
 def main(argv=None) -> dict:

@@ -102,9 +102,10 @@ def render(r: dict, command: str) -> str:
     w("## Headline")
     w("")
     w(f"- `bilateral.simulate(bilateral.load_scenario(\"paper-fig4\"))`: **{_f(rate)} control "
-      f"ticks/s** including building the scenario and logging every tick "
-      f"({_f(ms20)} ms for the 20 s run; the compiled loop alone: "
-      f"{_f(bil['loop_ticks_per_s'])} ticks/s). Target: 1,000,000.")
+      f"ticks/s** (median; best {_f(bil['best_ticks_per_s'])}) including building the scenario "
+      f"and logging every tick ({_f(ms20)} ms for the 20 s run; the compiled loop alone: "
+      f"{_f(bil['loop_ticks_per_s'])} ticks/s, best {_f(bil['best_loop_ticks_per_s'])}). "
+      "Target: 1,000,000.")
     w(f"- **{_f(r_ivp)}x** the rate of the same closed loop as a `solve_ivp` (RK45, rtol 1e-6) "
       f"right-hand side in numpy, and **{_f(r_mj)}x** the same controllers in Python driving "
       f"two MuJoCo arms with `mj_step`. Goals: 100x and 30x.")
@@ -199,11 +200,12 @@ def render(r: dict, command: str) -> str:
     w("")
     w("| | ticks/s | ratio to one core (median of the rounds' ratios) |")
     w("| --- | ---: | ---: |")
-    w(f"| `simulate` one after another | {_f(b['serial_simulate_ticks_per_s'])} | |")
+    w(f"| `simulate` one after another (traces kept) | {_f(b['serial_simulate_ticks_per_s'])} "
+      "| |")
     w(f"| `simulate_batch`, 1 worker | {_f(b['one_worker_ticks_per_s'])} | |")
     w(f"| `simulate_batch`, {b['cores']} workers (threads) | "
       f"{_f(b['all_workers_ticks_per_s'])} | {_f(b['speedup'], 3)} |")
-    w(f"| {b['cores']} processes (`ProcessPoolExecutor`, warm pool) | "
+    w(f"| {b['cores']} processes (`ProcessPoolExecutor`, warm pool, traces pickled back) | "
       f"{_f(b['processes_ticks_per_s'])} | {_f(b['process_speedup'], 3)} |")
     w(f"| {b['cores']} processes, pool start-up included | "
       f"{_f(b['processes_with_startup_ticks_per_s'])} | |")
@@ -222,12 +224,12 @@ def render(r: dict, command: str) -> str:
                                           for k, v in b["per_run_s"].items()) +
       ") and in the duration (microseconds per tick: " +
       ", ".join(f"{_f(k)} s {_f(v, 3)}" for k, v in b["per_tick_us"].items()) + "). "
-      "Threads need no start-up and hand the traces back without copying; a process pool "
-      "pays the import and the loading of the compiled code in every worker (the start-up "
-      "row) and pickles every trace back (here the benchmark returns only the status). "
-      "`simulate_batch` writes all traces into one buffer allocated per call; on this "
-      "virtual machine first-touching fresh memory costs up to 3 ms per MB, which is part of "
-      "the round-to-round spread above.")
+      "Every variant keeps all 16 traces (8.3 MB each), as a batch returns them: threads hand "
+      "them back without copying, a process pool pickles them back and pays the import and "
+      "the loading of the compiled code in every worker (the start-up row). Writing fresh "
+      "traces means first-touching fresh memory, which on this virtual machine costs up to "
+      "3 ms per MB: the rows with `log_every = 1000` show the computation alone. Rounds in "
+      "which another tenant took a core show as ratios near 1.")
     w("")
     w("## Start-up")
     w("")

@@ -37,7 +37,9 @@ try:
 except OSError:
     reset = False
 trace = bilateral.simulate(sc)
-print(json.dumps({"duration_s": duration, "log_every": every, "status": trace.status,
+from bilateral import loop
+compiled = sum(loop.run_loop_paper.stats.cache_misses.values()) > 0
+print(json.dumps({"compiled_here": compiled, "duration_s": duration, "log_every": every, "status": trace.status,
                   "rows": trace.n_rows, "trace_MB": log_bytes(sc) / 1e6,
                   "rss_before_MB": rss_before,
                   "peak_during_run_MB": status("VmHWM") if reset else None,

@@ -3,8 +3,9 @@
 Each case runs in a fresh process (compiled code warm in the cache): after a tiny warm-up run
 (imports, numba's initialisation, the machine code loaded) it records the resident set, resets
 the kernel's peak counter (``/proc/self/clear_refs``), runs, and reports the peak during the run
-(``VmHWM``) and the process's lifetime peak (``ru_maxrss``, which includes the transient memory
-of loading the compiled code), next to the size of the logged trace,
+(``VmHWM``) and the process's peak before the run (imports, and loading or compiling the
+machine code; ``ru_maxrss`` would not do: Linux carries it over from the parent across
+``fork`` and ``exec``), next to the size of the logged trace,
 ``ceil(n_steps / log_every) * 52 * 8`` bytes: the only part that grows with the duration.
 
     python bench/memory.py
@@ -17,7 +18,7 @@ import subprocess
 import sys
 
 CHILD = r"""
-import json, resource, sys, bilateral
+import json, sys, bilateral
 from bilateral.batch import log_bytes
 
 def status(key):
@@ -30,6 +31,7 @@ bilateral.simulate(bilateral.load_scenario("paper-fig4", {"simulation.duration":
 sc = bilateral.load_scenario("paper-fig4", {"simulation.duration": duration,
                                             "simulation.log_every": every})
 rss_before = status("VmRSS")
+hwm_before = status("VmHWM")  # this process's peak so far: imports, loading or compiling
 try:
     with open("/proc/self/clear_refs", "w") as fh:
         fh.write("5")  # reset VmHWM to the current resident set
@@ -44,7 +46,7 @@ print(json.dumps({"compiled_here": compiled, "duration_s": duration, "log_every"
                   "rss_before_MB": rss_before,
                   "peak_during_run_MB": status("VmHWM") if reset else None,
                   "rss_after_MB": status("VmRSS"),
-                  "lifetime_peak_MB": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024,
+                  "peak_before_run_MB": hwm_before,
                   "wall_s": trace.wall_time_s}))
 """
 

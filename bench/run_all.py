@@ -258,18 +258,18 @@ def render(r: dict, command: str) -> str:
     w("")
     w("`bench/memory.py`, fresh processes with the compiled code warm. The trace is "
       "`ceil(n_steps / log_every)` rows of 52 float64: 416 bytes per logged tick. Everything "
-      "else is fixed (interpreter, libraries, compiled code) and does not grow with the run; "
-      "the lifetime peak includes the transient memory of loading the compiled code, or of "
+      "else is fixed (interpreter, libraries, compiled code) and does not grow with the run. "
+      "The peak before the run is that of importing and loading the compiled code, or of "
       "compiling it where the table says so (the sources had changed: a fresh cache folder).")
     w("")
     w("| run | log_every | rows | trace [MB] | RSS before [MB] | peak during the run [MB] | "
-      "process lifetime peak [MB] |")
+      "peak before the run [MB] |")
     w("| --- | ---: | ---: | ---: | ---: | ---: | ---: |")
     for x in mem:
         note = " (compiled)" if x.get("compiled_here") else ""
         w(f"| {_f(x['duration_s'])} s at 1 kHz | {x['log_every']} | {_f(x['rows'])} | "
           f"{_f(x['trace_MB'], 3)} | {_f(x['rss_before_MB'])} | "
-          f"{_f(x['peak_during_run_MB'])} | {_f(x['lifetime_peak_MB'])}{note} |")
+          f"{_f(x['peak_during_run_MB'])} | {_f(x['peak_before_run_MB'])}{note} |")
     w("")
     w("A one-hour run at 1 kHz logging every tick would need 1.5 GB for its trace; with "
       "`simulation.log_every = 100` it needs 15 MB (100 Hz is still 50 samples per period of "

@@ -27,6 +27,7 @@ from .metrics import compute_metrics  # noqa: E402
 from .robots import Planar3R  # noqa: E402
 from .scenario import Scenario, builtin_names, load_scenario  # noqa: E402
 from .simulate import simulate  # noqa: E402
+from .batch import simulate_batch  # noqa: E402
 from .trace import Trace, read_trace_csv  # noqa: E402
 
 __all__ = [
@@ -45,4 +46,5 @@ __all__ = [
     "load_scenario",
     "read_trace_csv",
     "simulate",
+    "simulate_batch",
 ]

@@ -54,6 +54,15 @@ def chattering_index(trace: Trace, signal: str = "fs") -> float:
     return float(np.abs(np.diff(x, axis=0)).sum() / span)
 
 
+def _covered(trace: Trace) -> float:
+    """Simulated time the run covered [s]: the whole duration, or up to the failure."""
+    if trace.status != "ok" and np.isfinite(trace.t_fail):
+        return float(trace.t_fail)
+    if trace.scenario is not None:
+        return float(trace.scenario.simulation.duration)
+    return float(trace.t[-1] - trace.t[0]) if trace.n_rows else 0.0
+
+
 def _log_every(trace: Trace) -> int:
     scenario = trace.scenario
     return scenario.simulation.log_every if scenario is not None else 1
@@ -70,7 +79,7 @@ def compute_metrics(trace: Trace) -> dict:
         "cause": trace.cause,
         "t_fail": None if np.isnan(trace.t_fail) else float(trace.t_fail),
         "steps": int(trace.n_rows),
-        "duration_s": float(trace.t[-1] - trace.t[0]) if trace.n_rows else 0.0,
+        "duration_s": _covered(trace),
         "rms_position_error": _rms(e).tolist(),
         "rms_position_error_norm": float(np.sqrt(np.mean(norm_xy**2))) if len(norm_xy) else None,
         "max_position_error": float(norm_xy.max()) if len(norm_xy) else None,

@@ -31,3 +31,15 @@ def test_check_of_an_unbounded_loop_fails_instead_of_erroring(capsys):
     out = capsys.readouterr()
     assert "FAILS" in out.out and "unbounded" in out.out
     assert "Warning" not in out.err
+
+
+def test_duration_covered():
+    import bilateral
+
+    ok = compute_metrics(simulate(load_scenario("paper-fig4", {"simulation.duration": 5.0})))
+    assert ok["duration_s"] == 5.0
+    bad = compute_metrics(simulate(load_scenario("paper-fig7", {"interaction.alpha_s": -4.0})))
+    assert bad["duration_s"] == bad["t_fail"] and bad["status"] == "diverged"
+    # the batch path is part of the public API and gives the single path's trace
+    s = load_scenario("paper-fig4", {"simulation.duration": 1.0})
+    np.testing.assert_array_equal(bilateral.simulate_batch([s])[0].data, simulate(s).data)

@@ -22,6 +22,7 @@ from pydantic import (
     BaseModel,
     ConfigDict,
     Field,
+    StrictInt,
     ValidationError,
     field_validator,
     model_serializer,
@@ -64,8 +65,32 @@ def _finite(value):
     return value
 
 
+def _holds_bool(value) -> bool:
+    if isinstance(value, bool):
+        return True
+    return isinstance(value, (list, tuple)) and any(_holds_bool(v) for v in value)
+
+
 class _Spec(BaseModel):
     model_config = ConfigDict(extra="forbid", frozen=True, populate_by_name=True)
+
+    @model_validator(mode="before")
+    @classmethod
+    def _no_bool_numbers(cls, data):
+        # pydantic's lax mode reads true as 1 and false as 0; a number given as a boolean is a
+        # mistake, so only fields declared bool take one
+        if isinstance(data, dict):
+            for key, value in data.items():
+                field = cls.model_fields.get(key) or next(
+                    (f for f in cls.model_fields.values() if f.alias == key), None)
+                if field is None or field.annotation is bool or not _holds_bool(value):
+                    continue
+                if isinstance(field.annotation, type) and issubclass(field.annotation, BaseModel):
+                    continue
+                what = "an integer" if field.annotation is int else "a number"
+                raise ValueError(f"{key}: expected {what}, not a boolean, got "
+                                 f"{json.dumps(value)}")
+        return data
 
 
 class ArmSpec(_Spec):
@@ -105,6 +130,10 @@ class ArmSpec(_Spec):
         return v
 
 
+MAX_INTEGRATOR_STEPS = 500_000_000
+"""Default bound on the work of one run: control ticks x RK4 substeps (about 8 minutes on one
+core at the loop's 1,000,000 ticks per second); ``simulation.max_integrator_steps`` raises it."""
+
 LOG_ROW_BYTES = 52 * 8
 """Memory of one logged row (52 float64 columns) [bytes]."""
 MAX_LOG_BYTES = 4 * 2**30
@@ -116,9 +145,10 @@ class SimulationSpec(_Spec):
 
     duration: float = 20.0
     dt: float = 1e-3
-    substeps: int = 1
-    log_every: int = 1
+    substeps: StrictInt = 1
+    log_every: StrictInt = 1
     max_joint_speed: float = 100.0
+    max_integrator_steps: StrictInt = MAX_INTEGRATOR_STEPS
 
     @field_validator("duration", "dt", "max_joint_speed")
     @classmethod
@@ -127,7 +157,7 @@ class SimulationSpec(_Spec):
             raise ValueError(f"expected a finite value > 0, got {v}")
         return v
 
-    @field_validator("substeps", "log_every")
+    @field_validator("substeps", "log_every", "max_integrator_steps")
     @classmethod
     def _count(cls, v):
         if v < 1:
@@ -148,6 +178,14 @@ class SimulationSpec(_Spec):
                 f"({size / 2**30:.3g} GiB); expected at most {MAX_LOG_BYTES / 2**30:g} GiB of log: "
                 f"raise simulation.log_every to at least "
                 f"{-(-round(n) * LOG_ROW_BYTES // MAX_LOG_BYTES)}")
+        work = round(n) * self.substeps
+        if work > self.max_integrator_steps:
+            raise ValueError(
+                f"duration: {self.duration:g} s at dt = {self.dt:g} s with substeps = "
+                f"{self.substeps} asks for {work:,} integrator steps (duration / dt x substeps); "
+                f"expected at most simulation.max_integrator_steps = "
+                f"{self.max_integrator_steps:,}: shorten simulation.duration, lower "
+                f"simulation.substeps, or raise simulation.max_integrator_steps")
         return self
 
     @property
@@ -446,7 +484,7 @@ class Scenario(_Spec):
 
     name: str = "custom"
     description: str = ""
-    seed: int = 0
+    seed: StrictInt = 0
     figure: str = ""
     simulation: SimulationSpec = SimulationSpec()
     master: ArmSpec = ArmSpec()

@@ -37,7 +37,10 @@ values = st.one_of(scalars, st.lists(scalars, min_size=1, max_size=4).map(
 @given(st.lists(st.tuples(st.sampled_from(KEYS), values), min_size=1, max_size=4))
 def test_cli_never_raises(tmp_path_factory, overrides):
     out = tmp_path_factory.mktemp("h")
+    # the bound on work keeps every example short: at most 100,000 RK4 steps (about 0.1 s),
+    # whatever duration, dt and substeps the example draws
     args = ["run", "paper-fig4", "--out", str(out), "--no-figures", "--force",
+            "--set", "simulation.max_integrator_steps=100000",
             "--set", "simulation.duration=0.02"]
     for key, value in overrides:
         args += ["--set", f"{key}={value}".replace("nan", "nan")]

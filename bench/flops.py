@@ -81,7 +81,7 @@ def _unjit(modules):
 
 def count_tick() -> dict:
     import bilateral
-    from bilateral import loop
+    from bilateral.loop import planar_plant as loop
     from bilateral.controllers import master_impedance, slave_sliding_mode
     from bilateral.interaction import models
     from bilateral.robots import planar3r_kernels, task_space_kernels
@@ -104,8 +104,8 @@ def count_tick() -> dict:
     h, h2, h6 = dt / 1, F(0.5) * dt, dt / F(6.0)
     COUNT.clear()
     # measurement: its kinematics were computed at the end of the previous tick (below)
-    tr_m, jac_m, xm, xdm = loop._arm_task(*y[0:6], par[0], par[2])
-    tr_s, jac_s, xs, xds = loop._arm_task(*y[6:12], par[3], par[5])
+    tr_m, jac_m, xm, xdm = loop.arm_task(*y[0:6], par[0], par[2])
+    tr_s, jac_s, xs, xds = loop.arm_task(*y[6:12], par[3], par[5])
     kin_part = dict(COUNT)
     COUNT.clear()
     t = F(1.0)
@@ -114,8 +114,8 @@ def count_tick() -> dict:
     COUNT.clear()
     fh = models.operator_force_alpha(alpha, *xm, *xdm, par[6])
     fe = models.environment_force_tuple(*xs, *xds, par[6])
-    L_m = loop._factor(par[1], tr_m)
-    L_s = loop._factor(par[4], tr_s)
+    L_m = loop.mass_factor(par[1], tr_m)
+    L_s = loop.mass_factor(par[4], tr_s)
     # controllers (object arrays of counting floats)
     mi = np.array([*xm, *xdm, *y[0:6], *fh, *xs, *fe], dtype=object)
     si = np.array([*xs, *xds, *y[6:12], *fe, *xm, *xdm, F(0.1), F(0.2), F(0.3)], dtype=object)
@@ -130,14 +130,14 @@ def count_tick() -> dict:
     master_impedance.master_impedance_step_trig(t, mstate, mi, mp, dt, mout, tr_m)
     slave_sliding_mode.sliding_mode_step_trig(t, sstate, si, sp, dt, sout, tr_s)
     ctrl = {k: COUNT[k] - before.get(k, 0) for k in COUNT}
-    tau_m = loop._jT(jac_m, tuple(mout[0:3]))
-    tau_s = loop._jT(jac_s, tuple(sout[0:3]))
-    q1m = loop._master_qdd_f(par[1], tr_m, L_m, jac_m, fh, *y[3:6], tau_m)
-    q1s = loop._slave_qdd_f(par[4], tr_s, L_s, jac_s, fe, *y[9:12], tau_s)
+    tau_m = loop.joint_torque(jac_m, tuple(mout[0:3]))
+    tau_s = loop.joint_torque(jac_s, tuple(sout[0:3]))
+    q1m = loop.master_qdd_factored(par[1], tr_m, L_m, jac_m, fh, *y[3:6], tau_m)
+    q1s = loop.slave_qdd_factored(par[4], tr_s, L_s, jac_s, fe, *y[9:12], tau_s)
     ts = t + 0 * h
     _ = ts + F(0.5) * h, ts + h
     before = dict(COUNT)
-    loop._rk4_step(y, q1m, q1s, alpha, alpha, h, h2, h6, tau_m, tau_s, par)
+    loop.rk4_step(y, q1m, q1s, alpha, alpha, h, h2, h6, tau_m, tau_s, par)
     rk = {k: COUNT[k] - before.get(k, 0) for k in COUNT}
     total = Counter(COUNT)
     for k, v in kin_part.items():

@@ -251,8 +251,8 @@ def render(r: dict, command: str) -> str:
       "(numpy, numba, pydantic), numba's first-use initialisation (it imports `scipy.linalg` to "
       "find BLAS), loading the cached machine code, and writing `trace.csv` (20,000 x 52 "
       "values through `np.savetxt`, about half a second). A cold start is compilation. The "
-      "paper's controller pair runs in `run_loop_paper`, the loop compiled with the dispatch "
-      "stubbed out, so a cold start does not compile the baseline controllers.")
+      "loop is compiled once per controller pair, with that pair's steps bound in "
+      "(`bilateral.loop.assembly`), so a cold start compiles only the pair a scenario uses.")
     w("")
     w("## Memory")
     w("")
@@ -285,7 +285,7 @@ def render(r: dict, command: str) -> str:
       "(`error_model=\"numpy\"`), so numba prunes the reference counting of their callers' "
       "arrays.")
     w("- Work is done once: the sines and cosines of the measured joint angles serve the "
-      "measurement, both controllers (called directly, not through the dispatch), RK4 stage 1 "
+      "measurement, both controllers (each pair's loop calls its steps directly), RK4 stage 1 "
       "and the singularity check; `alpha_0(t)` is evaluated once per distinct stage time; the "
       "mass-matrix factorisation of a stage starts as soon as its joint angles are known.")
     w("- All of it is the same arithmetic in the same order as the straightforward loop "

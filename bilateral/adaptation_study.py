@@ -11,6 +11,7 @@ import numpy as np
 
 from .metrics import compute_metrics, impedance_residual
 from .validation import as_matrix3
+from .plants import build_arm
 
 LAWS = (
     ("off", {}),
@@ -45,8 +46,6 @@ def adaptation_study(scenario, laws=LAWS, t_from: float = 5.0) -> list[dict]:
         trace = simulate(scenario.replace(**({"controllers.master.adaptation": law} | extra
                                              if not extra else extra)))
         m = compute_metrics(trace)
-        from .simulate import build_arm
-
         theta_true = build_arm(trace.scenario.master).true.theta
         rows.append({
             "adaptation": law,

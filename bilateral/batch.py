@@ -2,10 +2,10 @@
 
 Each run is packed exactly as :func:`bilateral.simulate` packs it
 (:func:`~bilateral.simulate.pack_scenario`) and executes exactly the same compiled loop
-(:func:`~bilateral.loop.run_loop`), called from a numba ``prange`` over worker threads
-(:func:`~bilateral.loop.run_batch`, or its twin for the paper's controller pair). So a run
-gives bit-identical results alone or in a batch, with or without other runs beside it, on any
-number of workers.
+(the loop compiled for its controller pair, :func:`~bilateral.loop.compiled_loop`), called
+from a numba ``prange`` over worker threads (:func:`~bilateral.loop.compiled_batch`; runs of
+different pairs go in one call per pair). So a run gives bit-identical results alone or in a
+batch, with or without other runs beside it, on any number of workers.
 
 Threads rather than processes: the runs share nothing but read-only parameters, a thread costs
 nothing to start, and no trace is pickled back. ``bench/batch_scaling.py`` measures both.
@@ -20,6 +20,8 @@ import numba
 import numpy as np
 
 from .controllers.layout import N_MASTER_STATE, N_SLAVE_STATE
+from .controllers.registry import controller_pair
+from .loop import compiled_batch
 from .robots.planar3r import SINGULARITY_TOL
 from .scenario import Scenario, load_scenario
 from .simulate import PackedRun, make_trace, pack_scenario
@@ -54,6 +56,45 @@ def _stack_ragged(arrays: list[np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
     return out, np.array([a.shape[0] for a in arrays], dtype=np.int64)
 
 
+def _run_group(pair: str, runs: list[PackedRun], log, starts, ends, rows, status, t_fail,
+               y_last, index) -> None:
+    """Run the packed ``runs`` of one controller pair in one compiled call; their logs go to
+    ``log[starts[j]:ends[j]]`` and their results to ``rows[index[j]]``, ... ."""
+    n = len(runs)
+    mp, mp_len = _stack_ragged([r.master_params for r in runs])
+    sp, sp_len = _stack_ragged([r.slave_params for r in runs])
+    mstate = np.array([r.master_state0 for r in runs], dtype=float).reshape(n, N_MASTER_STATE)
+    sstate = np.array([r.slave_state0 for r in runs], dtype=float).reshape(n, N_SLAVE_STATE)
+    n_steps = _stack(runs, "n_steps", np.int64)
+    order = np.argsort(-n_steps, kind="stable").astype(np.int64)
+    # the group's logs are contiguous only if its runs are; give the kernel one buffer per
+    # group and copy back (a no-op view when the whole batch is one group)
+    n_rows = ends - starts
+    g_start = np.zeros(n + 1, dtype=np.int64)
+    np.cumsum(n_rows, out=g_start[1:])
+    whole = n == len(rows)
+    g_log = log if whole else np.empty((int(g_start[-1]), log.shape[1]))
+    g_rows = np.zeros(n, dtype=np.int64)
+    g_status = np.zeros(n, dtype=np.int64)
+    g_fail = np.full(n, np.nan)
+    g_last = np.empty((n, y_last.shape[1]))
+    grid = (n_steps, _stack(runs, "dt"), _stack(runs, "substeps", np.int64),
+            _stack(runs, "log_every", np.int64), _stack(runs, "max_speed"), SINGULARITY_TOL)
+    plant = (_stack(runs, "kin_m"), _stack(runs, "theta_m"), _stack(runs, "xhome_m"),
+             _stack(runs, "kin_s"), _stack(runs, "theta_s"), _stack(runs, "xhome_s"))
+    kernel = compiled_batch(controller_pair(pair))
+    # chunks of one run: a free thread takes the next run (dynamic load balancing)
+    with numba.parallel_chunksize(1):
+        kernel(order, grid, _stack(runs, "y0"), plant, _stack(runs, "inter"), mp, mp_len,
+               mstate, sp, sp_len, sstate, _stack(runs, "delay_steps", np.int64), g_log,
+               g_start, g_rows, g_status, g_fail, g_last)
+    for j, i in enumerate(index):
+        if not whole:
+            log[starts[j]:ends[j]] = g_log[g_start[j]:g_start[j + 1]]
+        rows[i], status[i], t_fail[i] = g_rows[j], g_status[j], g_fail[j]
+        y_last[i] = g_last[j]
+
+
 def simulate_batch(scenarios: Iterable, workers: int | None = None, *,
                    raise_on_divergence: bool = False) -> list[Trace]:
     """Simulate many scenarios in one compiled call, spread over ``workers`` threads.
@@ -85,7 +126,6 @@ def simulate_batch(scenarios: Iterable, workers: int | None = None, *,
         ``workers`` is not an integer >= 1.
     """
     from .errors import ParameterError
-    from .loop import is_paper_pair, run_batch, run_batch_paper
 
     scenarios = [s if isinstance(s, Scenario) else load_scenario(s) for s in scenarios]
     if workers is None:
@@ -102,33 +142,22 @@ def simulate_batch(scenarios: Iterable, workers: int | None = None, *,
     log_start = np.zeros(n + 1, dtype=np.int64)
     np.cumsum(n_rows, out=log_start[1:])
     log = np.empty((int(log_start[-1]), N_COLUMNS))
-    mp, mp_len = _stack_ragged([r.master_params for r in runs])
-    sp, sp_len = _stack_ragged([r.slave_params for r in runs])
-    mstate = np.array([r.master_state0 for r in runs], dtype=float).reshape(n, N_MASTER_STATE)
-    sstate = np.array([r.slave_state0 for r in runs], dtype=float).reshape(n, N_SLAVE_STATE)
     n_steps = _stack(runs, "n_steps", np.int64)
-    order = np.argsort(-n_steps, kind="stable").astype(np.int64)
     rows = np.zeros(n, dtype=np.int64)
     status = np.zeros(n, dtype=np.int64)
     t_fail = np.full(n, np.nan)
-    y_last = np.empty((n, 12))
-    paper = all(is_paper_pair(r.master_kind, r.slave_kind) for r in runs)
-    kernel = run_batch_paper if paper else run_batch
-    args = (order, n_steps, _stack(runs, "dt"), _stack(runs, "substeps", np.int64),
-            _stack(runs, "log_every", np.int64), _stack(runs, "max_speed"), SINGULARITY_TOL,
-            _stack(runs, "y0"), _stack(runs, "kin_m"), _stack(runs, "theta_m"),
-            _stack(runs, "xhome_m"), _stack(runs, "kin_s"), _stack(runs, "theta_s"),
-            _stack(runs, "xhome_s"), _stack(runs, "inter"),
-            _stack(runs, "master_kind", np.int64), mp, mp_len, mstate,
-            _stack(runs, "slave_kind", np.int64), sp, sp_len, sstate,
-            _stack(runs, "delay_steps", np.int64), log, log_start, rows, status, t_fail, y_last)
+    y_last = np.empty((n, runs[0].y0.shape[0]))
+    groups = {}
+    for i, r in enumerate(runs):  # one compiled call per controller pair
+        groups.setdefault(r.pair, []).append(i)
     threads = numba.get_num_threads()
     t0 = time.perf_counter()
     try:
         numba.set_num_threads(workers)
-        # chunks of one run: a free thread takes the next run (dynamic load balancing)
-        with numba.parallel_chunksize(1):
-            kernel(*args)
+        for pair, members in groups.items():
+            _run_group(pair, [runs[i] for i in members], log, log_start[members],
+                       log_start[np.asarray(members) + 1], rows, status, t_fail, y_last,
+                       np.asarray(members, dtype=np.int64))
     finally:
         numba.set_num_threads(threads)
     wall = time.perf_counter() - t0

@@ -1,7 +1,7 @@
 """Controllers side by side: every listed pair on one scenario, at several mass uncertainties.
 
 :func:`compare` runs each controller kind (``[controllers] kind``, see
-:data:`bilateral.scenario.CONTROLLER_KINDS`) on the same arms, operator, environment and channel,
+``bilateral list --parts``) on the same arms, operator, environment and channel,
 at each uncertainty level ``u`` (both true plants ``nominal masses * (1 + u)``), and writes
 
 - ``comparison.csv``: ``controller, uncertainty``, then the metrics of :data:`METRICS`;
@@ -32,9 +32,10 @@ import numpy as np
 from .errors import ScenarioError
 from .metrics import compute_metrics, provenance
 from .results import atomic_write_json, atomic_write_text, save_figure
+from .controllers.registry import CONTROLLER_TABLES
 from .scenario import (
-    CONTROLLER_KINDS,
     ControllersSpec,
+    controller_kinds,
     Scenario,
     _read_source,
     _set_dotted,
@@ -59,9 +60,6 @@ METRICS = (
 )
 """Columns after ``controller, uncertainty``: name, unit, meaning."""
 
-_CONTROLLER_TABLES = tuple(k for k in ControllersSpec.model_fields if k != "kind")
-
-
 # ------------------------------------------------------------------ inputs
 
 def parse_controllers(value) -> tuple[str, ...]:
@@ -72,15 +70,17 @@ def parse_controllers(value) -> tuple[str, ...]:
     ScenarioError
         An unknown or repeated name, or an empty list; the message lists the valid names.
     """
+    if value is None:
+        return controller_kinds()
     names = [v.strip() for v in value.split(",")] if isinstance(value, str) else list(value)
     names = [n for n in names if n]
     if not names:
         raise ScenarioError(f"--controllers: expected a comma-separated list of "
-                            f"{', '.join(CONTROLLER_KINDS)}, got nothing")
+                            f"{', '.join(controller_kinds())}, got nothing")
     for n in names:
-        if n not in CONTROLLER_KINDS:
+        if n not in controller_kinds():
             raise ScenarioError(f"--controllers: unknown controller {n!r}; expected one of "
-                                f"{', '.join(CONTROLLER_KINDS)}")
+                                f"{', '.join(controller_kinds())}")
     if len(set(names)) != len(names):
         raise ScenarioError(f"--controllers: expected each controller once, got {names}")
     return tuple(names)
@@ -135,7 +135,7 @@ def _strip_for(data: dict, kind: str) -> dict:
         raise ScenarioError("controllers: expected a table")
     ctrl["kind"] = kind
     reads = ControllersSpec.reads(kind)
-    for table in _CONTROLLER_TABLES:
+    for table in CONTROLLER_TABLES.names():
         if table not in ctrl:
             continue
         if table not in reads:
@@ -152,11 +152,11 @@ def _check_tables(data: dict, kinds) -> list[str]:
     if not isinstance(ctrl, dict):
         return []
     unused = []
-    for table in _CONTROLLER_TABLES:
+    for table in CONTROLLER_TABLES.names():
         if table not in ctrl:
             continue
         given = ctrl[table]
-        owner = next(k for k in CONTROLLER_KINDS if ControllersSpec.reads(k).get(table, 0) is None)
+        owner = next(k for k in controller_kinds() if ControllersSpec.reads(k).get(table, 0) is None)
         validate_scenario({"controllers": {"kind": owner, table: copy.deepcopy(given)}})
         for key in given:
             if not any(table in ControllersSpec.reads(k) and (
@@ -180,7 +180,7 @@ def with_controller(source, kind: str, uncertainty: float | None = None,
     source : Scenario, dict, str or Path
         A scenario, its data, a built-in name or a TOML file.
     kind : str
-        One of :data:`bilateral.scenario.CONTROLLER_KINDS`.
+        A registered controller pair (``bilateral list --parts``).
     uncertainty : float, optional
         Mass error ``u`` of both true plants [-] (true masses = nominal * (1 + u)).
     overrides : dict or list of str, optional
@@ -305,7 +305,7 @@ def _run(scenarios, kinds, levels):
     return rows, traces
 
 
-def run_comparison(source, controllers=CONTROLLER_KINDS, uncertainties=DEFAULT_UNCERTAINTIES,
+def run_comparison(source, controllers=None, uncertainties=DEFAULT_UNCERTAINTIES,
                    overrides=None) -> tuple[list[dict], dict]:
     """Simulate every controller at every uncertainty level; nothing is written.
 
@@ -491,7 +491,7 @@ def _config_hash(scenarios: dict, kinds, levels) -> str:
     return hashlib.sha256(text.encode()).hexdigest()
 
 
-def compare(source, controllers=CONTROLLER_KINDS, uncertainties=DEFAULT_UNCERTAINTIES, out=None,
+def compare(source, controllers=None, uncertainties=DEFAULT_UNCERTAINTIES, out=None,
             overrides=None, figures: bool = True, force: bool = False) -> dict:
     """Run :func:`run_comparison` and write its results into ``out`` (see the module doc).
 
@@ -500,7 +500,7 @@ def compare(source, controllers=CONTROLLER_KINDS, uncertainties=DEFAULT_UNCERTAI
     source : Scenario, dict, str or Path
         The scenario (a built-in name or a TOML file).
     controllers : str or sequence of str
-        Controller kinds, e.g. ``"proposed,model-based"``.
+        Controller kinds, e.g. ``"proposed,model-based"`` (default: every registered pair).
     uncertainties : str or sequence of float
         Mass uncertainty levels ``u`` [-].
     out : str or Path

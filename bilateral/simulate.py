@@ -3,59 +3,33 @@
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass
 from typing import NamedTuple
 
 import numpy as np
 
 from .controllers.build import build_controllers
+from .controllers.registry import controller_pair
 from .errors import SimulationDiverged
-from .interaction.models import Interaction
-from .loop import STATUS_MESSAGES, STATUS_OK, loop_for
-from .robots.planar3r import SINGULARITY_TOL, Planar3R
-from .scenario import ArmSpec, Scenario, load_scenario
+from .loop import STATUS_MESSAGES, STATUS_OK, compiled_loop
+from .plants import Arms, build_arm, build_interaction, initial_joint_state
+from .robots.planar3r import SINGULARITY_TOL
+from .scenario import Scenario, load_scenario
 from .trace import Trace
 from .trace_layout import N_COLUMNS
 
-
-@dataclass(frozen=True)
-class Arms:
-    """The nominal model (what the controllers know) and the true plant of one arm."""
-
-    nominal: Planar3R
-    true: Planar3R
-
-
-def build_arm(spec: ArmSpec) -> Arms:
-    """Nominal and true :class:`Planar3R` of an arm specification."""
-    nominal = Planar3R(spec.masses, spec.lengths, spec.link_model, spec.home)
-    masses = (spec.true_masses if spec.true_masses is not None
-              else tuple(np.asarray(spec.masses) * (1.0 + np.asarray(spec.mass_error, float))))
-    true = Planar3R(masses, spec.lengths, spec.true_link_model or spec.link_model, spec.home)
-    return Arms(nominal, true)
-
-
-def build_interaction(scenario: Scenario) -> Interaction:
-    """The operator and environment of a scenario."""
-    spec = scenario.interaction
-    a0 = spec.alpha_0
-    return Interaction(spec.lam, spec.alpha_m, spec.alpha_s, a0.amplitude, a0.frequency,
-                       a0.phase, a0.bias)
-
-
-def _initial_state(spec: ArmSpec) -> tuple[np.ndarray, np.ndarray]:
-    q0 = np.array(spec.q0 if spec.q0 is not None else spec.home, dtype=float)
-    return q0, np.array(spec.qd0, dtype=float)
+__all__ = ["Arms", "PackedRun", "build_arm", "build_interaction", "make_trace", "pack_scenario",
+           "simulate"]
 
 
 class PackedRun(NamedTuple):
-    """Everything :func:`~bilateral.loop.run_loop` needs for one scenario, as plain arrays.
+    """Everything the compiled loop needs for one scenario, as plain arrays.
 
     Built by :func:`pack_scenario`; the single run and the batch path
     (:func:`bilateral.simulate_batch`) both start from it, so they feed the loop the same
-    numbers. Fields follow ``run_loop``'s arguments (the log is allocated by the caller).
+    numbers (the log is allocated by the caller).
     """
 
+    pair: str
     n_steps: int
     dt: float
     substeps: int
@@ -69,10 +43,8 @@ class PackedRun(NamedTuple):
     theta_s: np.ndarray
     xhome_s: np.ndarray
     inter: np.ndarray
-    master_kind: int
     master_params: np.ndarray
     master_state0: np.ndarray
-    slave_kind: int
     slave_params: np.ndarray
     slave_state0: np.ndarray
     delay_steps: int
@@ -82,6 +54,23 @@ class PackedRun(NamedTuple):
         """Rows of a complete log: ``ceil(n_steps / log_every)``."""
         return (self.n_steps + self.log_every - 1) // self.log_every
 
+    @property
+    def grid(self) -> tuple:
+        """The loop's ``grid`` argument (see :mod:`bilateral.loop.run`)."""
+        return (self.n_steps, self.dt, self.substeps, self.log_every, self.max_speed,
+                SINGULARITY_TOL)
+
+    @property
+    def plant(self) -> tuple:
+        """The loop's ``plant`` argument."""
+        return (self.kin_m, self.theta_m, self.xhome_m, self.kin_s, self.theta_s, self.xhome_s)
+
+    def loop_args(self, log: np.ndarray) -> tuple:
+        """Arguments of the compiled loop, with fresh copies of the controller states."""
+        ctrl = (self.master_params, self.master_state0.copy(), self.slave_params,
+                self.slave_state0.copy())
+        return (self.grid, self.y0, self.plant, self.inter, ctrl, self.delay_steps, log)
+
 
 def pack_scenario(scenario: Scenario) -> PackedRun:
     """Build a scenario's plants, operator, environment and controllers as packed arrays."""
@@ -89,17 +78,17 @@ def pack_scenario(scenario: Scenario) -> PackedRun:
     master, slave = build_arm(scenario.master), build_arm(scenario.slave)
     inter = build_interaction(scenario)
     ctrl = build_controllers(scenario, master, slave, inter)
-    qm0, qdm0 = _initial_state(scenario.master)
-    qs0, qds0 = _initial_state(scenario.slave)
+    qm0, qdm0 = initial_joint_state(scenario.master)
+    qs0, qds0 = initial_joint_state(scenario.slave)
     return PackedRun(
+        pair=scenario.controllers.kind,
         n_steps=sim.n_steps, dt=float(sim.dt), substeps=int(sim.substeps),
         log_every=int(sim.log_every), max_speed=float(sim.max_joint_speed),
         y0=np.concatenate([qm0, qdm0, qs0, qds0]),
         kin_m=master.true.kin, theta_m=master.true.theta, xhome_m=master.true.x_home,
         kin_s=slave.true.kin, theta_s=slave.true.theta, xhome_s=slave.true.x_home,
         inter=inter.packed,
-        master_kind=int(ctrl.master_kind), master_params=ctrl.master_params,
-        master_state0=ctrl.master_state0, slave_kind=int(ctrl.slave_kind),
+        master_params=ctrl.master_params, master_state0=ctrl.master_state0,
         slave_params=ctrl.slave_params, slave_state0=ctrl.slave_state0,
         delay_steps=int(round(scenario.channel.delay / sim.dt)))
 
@@ -140,13 +129,9 @@ def simulate(scenario, *, raise_on_divergence: bool = False) -> Trace:
     run = pack_scenario(scenario)
     # every row up to ``rows`` is written by the loop; a diverged run is cut to ``rows``
     log = np.empty((run.n_rows, N_COLUMNS))
-    run_loop = loop_for(run.master_kind, run.slave_kind)
+    run_loop = compiled_loop(controller_pair(run.pair))
     t0 = time.perf_counter()
-    rows, status, t_fail, y_last = run_loop(
-        run.n_steps, run.dt, run.substeps, run.log_every, run.max_speed, SINGULARITY_TOL,
-        run.y0, run.kin_m, run.theta_m, run.xhome_m, run.kin_s, run.theta_s, run.xhome_s,
-        run.inter, run.master_kind, run.master_params, run.master_state0.copy(),
-        run.slave_kind, run.slave_params, run.slave_state0.copy(), run.delay_steps, log)
+    rows, status, t_fail, y_last = run_loop(*run.loop_args(log))
     wall = time.perf_counter() - t0
     return make_trace(scenario, log, rows, status, t_fail, y_last, wall,
                       raise_on_divergence=raise_on_divergence)

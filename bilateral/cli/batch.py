@@ -84,7 +84,7 @@ def split_values(text: str) -> list[str]:
 def parse_sweeps(items: list[str]) -> list[tuple[str, list]]:
     """``["a.b=1,2", ...]`` as ``[("a.b", [1, 2]), ...]`` (values parsed as TOML)."""
     from ..errors import ScenarioError
-    from ..scenario import _parse_override_value
+    from ..scenario import parse_override_value as _parse_override_value
 
     out = []
     for item in items:

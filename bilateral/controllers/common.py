@@ -17,6 +17,8 @@ Python helpers pack validated parameters into the flat float64 arrays the compil
 
 from __future__ import annotations
 
+from typing import Literal
+
 import numpy as np
 from numba import njit
 
@@ -24,6 +26,9 @@ from ..errors import ParameterError
 from ..robots.planar3r_kernels import N_THETA
 from ..robots.task_space_kernels import task_regressor_into
 from ..validation import as_array, as_choice, as_matrix3
+
+Compensation = Literal["none", "coriolis", "inverse-dynamics"]
+"""The scenario's choices of :data:`COMPENSATIONS`."""
 
 COMPENSATIONS = ("none", "coriolis", "inverse-dynamics")
 """How a PD-type baseline turns its task wrench ``u`` into the arm command ``f``:

@@ -57,6 +57,15 @@ from dataclasses import dataclass, field
 
 import numpy as np
 from numba import njit
+import math
+
+from pydantic import field_validator, model_validator
+
+from ..plants import initial_task_state
+from ..specs import Matrix, Spec, spd
+from .registry import (
+    BuiltControllers, ControllerPair, ControllerTable, register_controller_pair,
+)
 
 from ..errors import ParameterError
 from ..validation import as_array
@@ -151,7 +160,7 @@ class FourChannel:
 
 
 @njit(cache=True)
-def four_channel_master_step(t, state, inputs, p, dt, out):
+def four_channel_master_step(t, state, inputs, p, dt, out, meas):
     """One tick of the four-channel master: writes ``f_m`` and the packet's acceleration
     ``a_m + M_n^-1 (1 + c5) f_h`` into ``out``. ``state[9:16]``: the differentiator of the
     received ``x_s``."""
@@ -187,7 +196,7 @@ def four_channel_master_step(t, state, inputs, p, dt, out):
 
 
 @njit(cache=True)
-def four_channel_slave_step(t, state, inputs, p, dt, out):
+def four_channel_slave_step(t, state, inputs, p, dt, out, meas):
     """One tick of the four-channel slave: writes ``f_s`` and ``S = 0`` into ``out``."""
     xs = inputs[0:3]
     xds = inputs[3:6]
@@ -214,3 +223,66 @@ def four_channel_slave_step(t, state, inputs, p, dt, out):
     for i in range(3):
         out[i] = f[i] + fe[i]
         out[3 + i] = 0.0
+
+
+# ------------------------------------------------------------------ registration
+
+
+class FourChannelSpec(Spec):
+    """``[controllers.four_channel]``: Lawrence's four-channel architecture, transparency-optimal
+    (``bilateral.controllers.four_channel``).
+
+    ``K_m``, ``B_m`` and ``K_s``, ``B_s``: the local position controllers
+    ``C_m = B_m + K_m / s``, ``C_s = B_s + K_s / s`` [N/m], [N s/m] (SPD); ``M_n`` apparent
+    inertia of both linearised arms [kg]; ``c5``, ``c6`` local force feedback [-] (>= -1, not
+    both -1), with ``C_3 = 1 + c5``, ``C_2 = 1 + c6``. Defaults: Lawrence's ``C_2 = C_3 = 1``
+    and an error mode ``2 M_n edd + 40 ed + 200 e = 0`` (10 rad/s, damping ratio 1).
+    """
+
+    K_m: Matrix = 100.0
+    B_m: Matrix = 20.0
+    K_s: Matrix = 100.0
+    B_s: Matrix = 20.0
+    M_n: Matrix = 1.0
+    c5: float = 0.0
+    c6: float = 0.0
+
+    _m = field_validator("K_m", "B_m", "K_s", "B_s", "M_n")(classmethod(lambda cls, v: spd(v)))
+
+    @field_validator("c5", "c6")
+    @classmethod
+    def _c(cls, v):
+        if not math.isfinite(v) or v < -1.0:
+            raise ValueError(f"expected a finite value >= -1, got {v}")
+        return v
+
+    @model_validator(mode="after")
+    def _not_both(self):
+        if self.c5 == -1.0 and self.c6 == -1.0:
+            raise ValueError("c5, c6: expected at most one of them = -1 (with both, no force "
+                             "reaches either arm), got c5 = c6 = -1")
+        return self
+
+
+def build_four_channel(scenario, master, slave, interaction) -> BuiltControllers:
+    """Lawrence's four-channel pair of ``[controllers.four_channel]``."""
+    spec = scenario.controllers.four_channel
+    pair = FourChannel(spec.K_m, spec.B_m, spec.K_s, spec.B_s, spec.M_n, spec.c5, spec.c6,
+                       master.nominal.theta, slave.nominal.theta, master.nominal.kin,
+                       slave.nominal.kin)
+    xm0, xs0, xds0 = initial_task_state(scenario, master, slave)
+    return BuiltControllers(pair.master_packed, pair.master_initial_state(xm0, xs0, xds0),
+                            pair.slave_packed, pair.slave_initial_state(), pair, pair)
+
+
+FOUR_CHANNEL = register_controller_pair(ControllerPair(
+    name="four-channel",
+    summary="Lawrence's four-channel architecture, transparency-optimal",
+    reads={"four_channel": None},
+    build=build_four_channel,
+    master_step=four_channel_master_step,
+    slave_step=four_channel_slave_step,
+    tables=(ControllerTable("four_channel", FourChannelSpec, "four-channel gains"),),
+    docs="docs/baselines.md",
+    module=__name__,
+))

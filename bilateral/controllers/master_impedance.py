@@ -36,6 +36,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 from numba import njit
+from pydantic import field_validator
+from typing import Literal, Union
+
+from ..specs import Matrix, Spec, finite, spd
 
 from ..errors import ParameterError
 from ..robots.planar3r_kernels import N_THETA, arm_trig
@@ -279,3 +283,26 @@ def master_impedance_step_trig(t, state, inputs, p, dt, out, trig):
                 elif th > hi:
                     th = hi
             state[k] = th
+
+
+# ------------------------------------------------------------------ scenario table
+
+class MasterSpec(Spec):
+    """The master's impedance controller (``bilateral.controllers.master_impedance``)."""
+
+    M_d: Matrix = 1.0
+    B_d: Matrix = 10.0
+    K_d: Matrix = 4.0
+    adaptation: Literal["off", "paper", "reference"] = "paper"
+    gamma: Union[float, list[float], list[list[float]]] = 1.0
+    theta0: list[float] | None = None
+    projection: bool = True
+    theta_min: list[float] | None = None
+    theta_max: list[float] | None = None
+    lambda_r: Matrix = 10.0
+    k_d: Matrix = 10.0
+
+    _m = field_validator("M_d", "B_d", "K_d", "lambda_r", "k_d")(
+        classmethod(lambda cls, v: spd(v)))
+    _f = field_validator("gamma", "theta0", "theta_min", "theta_max")(
+        classmethod(lambda cls, v: v if v is None else finite(v)))

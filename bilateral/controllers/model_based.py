@@ -37,6 +37,9 @@ from dataclasses import dataclass, field
 import numpy as np
 from numba import njit
 
+from ..plants import initial_task_state
+from .registry import BuiltControllers, ControllerPair, register_controller_pair
+
 from .common import master_state_with_model, model_wrench_into, mv, pack_matrix, pack_model
 
 # packed layout, master and slave alike
@@ -121,7 +124,7 @@ class ModelBasedSlave:
 
 
 @njit(cache=True)
-def model_based_master_step(t, state, inputs, p, dt, out):
+def model_based_master_step(t, state, inputs, p, dt, out, meas):
     """One tick of the model-based master: writes ``f_m``, ``a_m`` into ``out``.
 
     ``state[6:9]`` is set to ``x_m`` [m] (logged as ``xr``); ``state[0:6]`` keeps the nominal
@@ -152,7 +155,7 @@ def model_based_master_step(t, state, inputs, p, dt, out):
 
 
 @njit(cache=True)
-def model_based_slave_step(t, state, inputs, p, dt, out):
+def model_based_slave_step(t, state, inputs, p, dt, out, meas):
     """One tick of the model-based slave: writes ``f_s`` and ``S = 0`` into ``out``."""
     xs = inputs[0:3]
     xds = inputs[3:6]
@@ -178,3 +181,31 @@ def model_based_slave_step(t, state, inputs, p, dt, out):
     for i in range(3):
         out[i] = f[i] + fe[i]
         out[3 + i] = 0.0
+
+
+# ------------------------------------------------------------------ registration
+
+
+def build_model_based(scenario, master, slave, interaction) -> BuiltControllers:
+    """The model-based pair with the proposed pair's impedance targets (``M_d``, ``B_d``,
+    ``K_d`` of ``[controllers.master]`` and ``[controllers.slave]``) on the nominal models."""
+    ms, ss = scenario.controllers.master, scenario.controllers.slave
+    m = ModelBasedMaster(ms.M_d, ms.B_d, ms.K_d, master.nominal.theta, master.nominal.kin)
+    s = ModelBasedSlave(ss.M_d, ss.B_d, ss.K_d, slave.nominal.theta, slave.nominal.kin)
+    xm0, _, _ = initial_task_state(scenario, master, slave)
+    return BuiltControllers(m.packed, m.initial_state(xm0), s.packed, s.initial_state(), m, s)
+
+
+IMPEDANCE_TARGETS = ("M_d", "B_d", "K_d")
+
+MODEL_BASED = register_controller_pair(ControllerPair(
+    name="model-based",
+    summary="the proposed targets by inverse dynamics on the nominal model (no adaptation, "
+            "no sliding mode)",
+    reads={"master": IMPEDANCE_TARGETS, "slave": IMPEDANCE_TARGETS},
+    build=build_model_based,
+    master_step=model_based_master_step,
+    slave_step=model_based_slave_step,
+    docs="docs/baselines.md",
+    module=__name__,
+))

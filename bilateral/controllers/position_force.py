@@ -20,6 +20,14 @@ from dataclasses import dataclass, field
 
 import numpy as np
 from numba import njit
+from pydantic import field_validator
+
+from ..plants import initial_task_state
+from ..specs import Matrix, Spec, VectorOrScalar, finite, nonnegative3, spd
+from .registry import (
+    BuiltControllers, ControllerPair, ControllerTable, register_controller_pair,
+)
+from .common import Compensation
 
 from ..validation import as_array
 from .common import (
@@ -108,7 +116,7 @@ class PositionForce:
 
 
 @njit(cache=True)
-def position_force_master_step(t, state, inputs, p, dt, out):
+def position_force_master_step(t, state, inputs, p, dt, out, meas):
     """One tick of the force-reflecting master: writes ``f_m`` and ``a_m = 0`` into ``out``."""
     x = inputs[0:3]
     xd = inputs[3:6]
@@ -121,7 +129,7 @@ def position_force_master_step(t, state, inputs, p, dt, out):
 
 
 @njit(cache=True)
-def position_force_slave_step(t, state, inputs, p, dt, out):
+def position_force_slave_step(t, state, inputs, p, dt, out, meas):
     """One tick of the position-servo slave: writes ``f_s`` and ``S = 0`` into ``out``."""
     xs = inputs[0:3]
     xds = inputs[3:6]
@@ -143,3 +151,52 @@ def position_force_slave_step(t, state, inputs, p, dt, out):
     for i in range(3):
         out[i] = f[i]
         out[3 + i] = 0.0
+
+
+# ------------------------------------------------------------------ registration
+
+
+class PositionForceSpec(Spec):
+    """``[controllers.position_force]``: position servo slave, force-reflecting master
+    (``bilateral.controllers.position_force``).
+
+    ``kp`` [N/m], ``kd`` [N s/m] the slave's PD gains (SPD); ``k_f`` force scaling [-] (the
+    master applies ``-k_f f_e``); ``b_m`` the master's local damping [N s/m] (>= 0);
+    ``compensation``, ``M_n`` [kg] as for position-position (slave only). The defaults give the
+    slave's servo ``M_n edd + kd ed + kp e = 0`` 10 rad/s and damping ratio 1, and the master
+    the proposed master's damping ``B_d = 10`` (as for position-position).
+    """
+
+    kp: Matrix = 100.0
+    kd: Matrix = 20.0
+    k_f: float = 1.0
+    b_m: VectorOrScalar = 10.0
+    compensation: Compensation = "inverse-dynamics"
+    M_n: Matrix = 1.0
+
+    _m = field_validator("kp", "kd", "M_n")(classmethod(lambda cls, v: spd(v)))
+    _b = field_validator("b_m")(classmethod(lambda cls, v: nonnegative3(v)))
+    _f = field_validator("k_f")(classmethod(lambda cls, v: finite(v)))
+
+
+def build_position_force(scenario, master, slave, interaction) -> BuiltControllers:
+    """The position-force pair of ``[controllers.position_force]``."""
+    spec = scenario.controllers.position_force
+    pair = PositionForce(spec.kp, spec.kd, spec.k_f, spec.b_m, spec.compensation, spec.M_n,
+                         master.nominal.theta, slave.nominal.theta, slave.nominal.kin)
+    xm0, _, _ = initial_task_state(scenario, master, slave)
+    return BuiltControllers(pair.master_packed, pair.master_initial_state(xm0),
+                            pair.slave_packed, pair.slave_initial_state(), pair, pair)
+
+
+POSITION_FORCE = register_controller_pair(ControllerPair(
+    name="position-force",
+    summary="position servo slave, force-reflecting master",
+    reads={"position_force": None},
+    build=build_position_force,
+    master_step=position_force_master_step,
+    slave_step=position_force_slave_step,
+    tables=(ControllerTable("position_force", PositionForceSpec, "position-force gains"),),
+    docs="docs/baselines.md",
+    module=__name__,
+))

@@ -26,6 +26,14 @@ from dataclasses import dataclass, field
 
 import numpy as np
 from numba import njit
+from pydantic import field_validator
+
+from ..plants import initial_task_state
+from ..specs import Matrix, Spec, VectorOrScalar, nonnegative3, spd
+from .registry import (
+    BuiltControllers, ControllerPair, ControllerTable, register_controller_pair,
+)
+from .common import Compensation
 
 from .common import (
     compensated_wrench_into,
@@ -108,7 +116,7 @@ class PositionPosition:
 
 
 @njit(cache=True)
-def position_position_master_step(t, state, inputs, p, dt, out):
+def position_position_master_step(t, state, inputs, p, dt, out, meas):
     """One tick of the position-position master: writes ``f_m`` and ``a_m`` into ``out``.
 
     ``a_m`` is ``M_n^-1 u_m`` under ``"inverse-dynamics"`` and 0 otherwise (the slave does not
@@ -141,7 +149,7 @@ def position_position_master_step(t, state, inputs, p, dt, out):
 
 
 @njit(cache=True)
-def position_position_slave_step(t, state, inputs, p, dt, out):
+def position_position_slave_step(t, state, inputs, p, dt, out, meas):
     """One tick of the position-position slave: writes ``f_s`` and ``S = 0`` into ``out``."""
     xs = inputs[0:3]
     xds = inputs[3:6]
@@ -163,3 +171,55 @@ def position_position_slave_step(t, state, inputs, p, dt, out):
     for i in range(3):
         out[i] = f[i]
         out[3 + i] = 0.0
+
+
+# ------------------------------------------------------------------ registration
+
+
+class PositionPositionSpec(Spec):
+    """``[controllers.position_position]``: symmetric PD coupling
+    (``bilateral.controllers.position_position``).
+
+    ``kp`` coupling stiffness [N/m], ``kd`` coupling damping [N s/m] (scalar, diagonal or 3x3,
+    SPD); ``b_m``, ``b_s`` local damping of each arm [N s/m] (>= 0); ``compensation`` how the
+    nominal model is used; ``M_n`` apparent inertia under ``"inverse-dynamics"`` [kg]. The
+    defaults give the tracking error ``M_n edd + 2 kd ed + 2 kp e = 0`` a natural frequency of
+    10 rad/s and damping ratio 1, and the master the damping of the proposed master's target
+    impedance (``B_d = 10``), without which the paper's active operator drives it into its
+    singularity.
+    """
+
+    kp: Matrix = 50.0
+    kd: Matrix = 10.0
+    b_m: VectorOrScalar = 10.0
+    b_s: VectorOrScalar = 0.0
+    compensation: Compensation = "inverse-dynamics"
+    M_n: Matrix = 1.0
+
+    _m = field_validator("kp", "kd", "M_n")(classmethod(lambda cls, v: spd(v)))
+    _b = field_validator("b_m", "b_s")(classmethod(lambda cls, v: nonnegative3(v)))
+
+
+def build_position_position(scenario, master, slave, interaction) -> BuiltControllers:
+    """The position-position pair of ``[controllers.position_position]``."""
+    spec = scenario.controllers.position_position
+    pair = PositionPosition(spec.kp, spec.kd, spec.b_m, spec.b_s, spec.compensation, spec.M_n,
+                            master.nominal.theta, slave.nominal.theta, master.nominal.kin,
+                            slave.nominal.kin)
+    xm0, xs0, xds0 = initial_task_state(scenario, master, slave)
+    return BuiltControllers(pair.master_packed, pair.master_initial_state(xm0, xs0, xds0),
+                            pair.slave_packed, pair.slave_initial_state(), pair, pair)
+
+
+POSITION_POSITION = register_controller_pair(ControllerPair(
+    name="position-position",
+    summary="symmetric PD coupling of the two task positions, no force measured",
+    reads={"position_position": None},
+    build=build_position_position,
+    master_step=position_position_master_step,
+    slave_step=position_position_slave_step,
+    tables=(ControllerTable("position_position", PositionPositionSpec,
+                            "position-position gains"),),
+    docs="docs/baselines.md",
+    module=__name__,
+))

@@ -20,10 +20,15 @@ with ``a_m`` the master's commanded acceleration received over the channel, and
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
 from numba import njit
+from pydantic import field_validator
+from typing import Literal
+
+from ..specs import Matrix, Spec, VectorOrScalar, spd, vec3_or_scalar
 
 from ..errors import ParameterError
 from ..robots.planar3r_kernels import N_THETA, arm_trig
@@ -184,3 +189,33 @@ def sliding_mode_step_trig(t, state, inputs, p, dt, out, trig):
     state[0] += dt * w[0]
     state[1] += dt * w[1]
     state[2] += dt * w[2]
+
+
+# ------------------------------------------------------------------ scenario table
+
+class SlaveSpec(Spec):
+    """The slave's sliding-mode impedance controller (``...slave_sliding_mode``)."""
+
+    M_d: Matrix = 1.0
+    B_d: Matrix = 20.0
+    K_d: Matrix = 20.0
+    k_g: VectorOrScalar = 1.0
+    switching: Literal["sign", "saturation"] = "sign"
+    phi: float = 0.05
+
+    _m = field_validator("M_d", "B_d", "K_d")(classmethod(lambda cls, v: spd(v)))
+
+    @field_validator("k_g")
+    @classmethod
+    def _kg(cls, v):
+        vec3_or_scalar(v)
+        if np.any(np.asarray(v, dtype=float) <= 0):
+            raise ValueError(f"expected values > 0, got {v}")
+        return v
+
+    @field_validator("phi")
+    @classmethod
+    def _phi(cls, v):
+        if not math.isfinite(v) or v <= 0:
+            raise ValueError(f"expected a finite value > 0, got {v}")
+        return v

@@ -35,6 +35,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from ..errors import ParameterError, ScenarioError
+from ..plants import build_interaction
 from ..validation import as_array, as_choice, as_matrix3
 from . import closed_loop as cl
 
@@ -149,7 +150,6 @@ class StabilityGains:
 
         ``alpha_0`` is ``sup_t ||alpha_0(t)|| <= ||(|amplitude| + |bias|)||`` [N].
         """
-        from ..simulate import build_interaction
 
         inter = scenario.interaction
         ms, ss = scenario.controllers.master, scenario.controllers.slave

@@ -49,6 +49,7 @@ from ..errors import ParameterError
 from ..robots import planar3r_kernels as _pk
 from ..robots import task_space_kernels as _tk
 from ..robots.planar3r import Planar3R
+from ..plants import build_arm
 from ..validation import as_array, as_matrix3
 
 N_RANDOM = 32
@@ -198,7 +199,6 @@ def signal_envelope(scenario, motion_factor: float = MOTION_FACTOR,
     ParameterError
         A factor < 1.
     """
-    from ..simulate import build_arm
     from .closed_loop import ideal_response
     from .conditions import StabilityGains
 
@@ -312,7 +312,6 @@ def comparison_matrix(err: np.ndarray) -> np.ndarray:
 
 def _sliding_arrays(scenario, b: SignalBounds, uncertainty):
     """Per slave sample: ``E_s`` (n, 3, 3) and the bound on ``|d|`` (n, 3)."""
-    from ..simulate import build_arm
 
     slave, master = build_arm(scenario.slave), build_arm(scenario.master)
     err, e_u0, cor_s, n_s, words = _arm_terms(slave, b.x_s, b.u0, b.v_s, uncertainty)
@@ -491,7 +490,6 @@ def sliding_along_trace(trace, scenario, every: int = 10) -> TraceSliding:
     ParameterError
         ``every < 1`` or an empty trace.
     """
-    from ..simulate import build_arm
 
     every = int(every)
     if every < 1:

@@ -25,6 +25,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import ParameterError
+from ..plants import build_arm
 from ..validation import as_array
 from . import closed_loop as cl
 from .conditions import StabilityGains, evaluate
@@ -113,7 +114,6 @@ def storage_along(trace, scenario=None) -> StorageTrace:
     ParameterError
         No scenario given and none attached to the trace.
     """
-    from ..simulate import build_arm
 
     scenario = scenario if scenario is not None else trace.scenario
     if scenario is None:

@@ -39,7 +39,7 @@ def test_unknown_kind_lists_the_valid_ones():
                                             "'model-based', 'position-position', "
                                             "'position-force' or 'four-channel'"):
         _ctrl(kind="pd")
-    with pytest.raises(ScenarioError, match=f"unknown controller 'pd'; expected one of {VALID}"):
+    with pytest.raises(ScenarioError, match=f"unknown controller pair 'pd'; expected one of {VALID}"):
         ControllersSpec.reads("pd")
 
 

@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 
 import bilateral
-from bilateral.controllers.dispatch import master_step, slave_step
+from bilateral.controllers.registry import controller_pair
 from bilateral.controllers.layout import (
     N_MASTER_IN, N_MASTER_OUT, N_MASTER_STATE, N_SLAVE_IN, N_SLAVE_OUT, N_SLAVE_STATE)
 from bilateral.controllers.master_impedance import (
@@ -157,12 +157,13 @@ def test_controllers_match_reference(name):
         ref_master_impedance_step(0.0, st_ref, mi, run.master_params, 1e-3, out_ref)
         master_impedance_step(0.0, st, mi, run.master_params, 1e-3, out)
         assert np.array_equal(out, out_ref) and np.array_equal(st, st_ref)
-        # the loop's direct call (given the measurement's sines and cosines) and the dispatch
+        # the registered step (given the measurement's sines and cosines, as in the loop)
         st2, out2 = mstate.copy(), np.empty(N_MASTER_OUT)
         master_impedance_step_trig(0.0, st2, mi, run.master_params, 1e-3, out2,
                                    k.arm_trig(*mi[6:9]))
         st3, out3 = mstate.copy(), np.empty(N_MASTER_OUT)
-        master_step(run.master_kind, 0.0, st3, mi, run.master_params, 1e-3, out3)
+        controller_pair(run.pair).master_step(0.0, st3, mi, run.master_params, 1e-3, out3,
+                                              k.arm_trig(*mi[6:9]))
         assert np.array_equal(out2, out) and np.array_equal(st2, st)
         assert np.array_equal(out3, out) and np.array_equal(st3, st)
         out_ref, out = np.empty(N_SLAVE_OUT), np.empty(N_SLAVE_OUT)
@@ -174,7 +175,8 @@ def test_controllers_match_reference(name):
         sliding_mode_step_trig(0.0, st2, si, run.slave_params, 1e-3, out2,
                                k.arm_trig(*si[6:9]))
         st3, out3 = sstate + 0.01, np.empty(N_SLAVE_OUT)
-        slave_step(run.slave_kind, 0.0, st3, si, run.slave_params, 1e-3, out3)
+        controller_pair(run.pair).slave_step(0.0, st3, si, run.slave_params, 1e-3, out3,
+                                             k.arm_trig(*si[6:9]))
         assert np.array_equal(out2, out) and np.array_equal(out3, out)
         assert np.array_equal(st2, st) and np.array_equal(st3, st)
     assert mstate.shape == (N_MASTER_STATE,) and sstate.shape == (N_SLAVE_STATE,)
@@ -220,7 +222,7 @@ def _reference_trace(scenario):
     rows, status, t_fail, y_last = ref_run_loop(
         r.n_steps, r.dt, r.substeps, r.log_every, r.max_speed, SINGULARITY_TOL, r.y0,
         r.kin_m, r.theta_m, r.xhome_m, r.kin_s, r.theta_s, r.xhome_s, r.inter,
-        r.master_kind, r.master_params, r.master_state0.copy(), r.slave_kind, r.slave_params,
+        0, r.master_params, r.master_state0.copy(), 0, r.slave_params,
         r.slave_state0.copy(), r.delay_steps, log)
     return log[:rows], status, t_fail, y_last
 
@@ -242,33 +244,21 @@ def test_diverging_variant_really_diverges():
     assert np.isfinite(trace.data).all()
 
 
-def _run(loop, scenario, master_kind=None):
-    r = pack_scenario(scenario)
-    log = np.empty((r.n_rows, N_COLUMNS))
-    out = loop(r.n_steps, r.dt, r.substeps, r.log_every, r.max_speed, SINGULARITY_TOL, r.y0,
-               r.kin_m, r.theta_m, r.xhome_m, r.kin_s, r.theta_s, r.xhome_s, r.inter,
-               r.master_kind if master_kind is None else master_kind, r.master_params,
-               r.master_state0.copy(), r.slave_kind, r.slave_params, r.slave_state0.copy(),
-               r.delay_steps, log)
-    return log[:out[0]], out
+def test_each_pair_compiles_its_own_loop():
+    # one specialisation per controller pair, cached per process; no dispatch inside
+    from bilateral.loop import compiled_loop
+    from bilateral.loop.assembly import specialisation_name
+
+    proposed, pp = controller_pair("proposed"), controller_pair("position-position")
+    assert compiled_loop(proposed) is compiled_loop(proposed)
+    assert compiled_loop(proposed) is not compiled_loop(pp)
+    assert specialisation_name(proposed) == "run_loop__proposed"
+    assert specialisation_name(pp) == "run_loop__position_position"
 
 
-@pytest.mark.parametrize("name", ["fig4", "delay", "diverges"])
-def test_paper_loop_equals_generic_loop(name):
-    # run_loop_paper is run_loop with the dispatch stubbed out: the same bits
-    from bilateral.loop import loop_for, run_loop, run_loop_paper
+def test_the_loop_template_refuses_to_run_uncompiled_for_a_pair():
+    from bilateral.loop.run import run_loop
 
-    scenario = variant(name)
-    r = pack_scenario(scenario)
-    assert loop_for(r.master_kind, r.slave_kind) is run_loop_paper
-    a, out_a = _run(run_loop, scenario)
-    b, out_b = _run(run_loop_paper, scenario)
-    assert np.array_equal(a, b) and np.array_equal(out_a[3], out_b[3])
-    assert out_a[1] == out_b[1]
-
-
-def test_paper_loop_refuses_other_controllers():
-    from bilateral.loop import run_loop_paper
-
-    with pytest.raises(ValueError, match="runs only the paper's controller pair"):
-        _run(run_loop_paper, variant("fig4"), master_kind=99)
+    r = pack_scenario(variant("fig4"))
+    with pytest.raises(ValueError, match="compile it for a controller pair"):
+        run_loop(*r.loop_args(np.empty((r.n_rows, N_COLUMNS))))

@@ -1,0 +1,68 @@
+"""The loop assembled per combination of parts: one compiled, cached specialisation each.
+
+:func:`compiled_loop` returns :func:`bilateral.loop.run.run_loop` compiled with the controller
+pair's steps bound in (see :mod:`bilateral._specialise`); :func:`compiled_batch` the batch
+kernel calling that loop. Both are built on first use and kept for the process; numba's disk
+cache keeps their machine code between processes, under a name that identifies the pair and,
+for a pair defined outside the package, a hash of its source file (numba's cache checks only
+the loop's own file).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import inspect
+import re
+from pathlib import Path
+
+from numba import njit
+
+from .._specialise import respecialise
+from . import run as _run
+
+_PACKAGE = Path(__file__).resolve().parent.parent
+_LOOPS: dict = {}
+_BATCHES: dict = {}
+
+
+def _source_tag(*funcs) -> str:
+    """Empty for functions of this package (the package's source hash keys the cache folder),
+    else a hash of the files that define them."""
+    h = hashlib.sha1()
+    outside = False
+    for f in funcs:
+        path = Path(inspect.getsourcefile(getattr(f, "py_func", f)) or "").resolve()
+        if _PACKAGE not in path.parents:
+            outside = True
+            h.update(path.read_bytes() if path.is_file() else str(path).encode())
+    return "_" + h.hexdigest()[:10] if outside else ""
+
+
+def specialisation_name(pair) -> str:
+    """Identifier of the loop compiled for ``pair`` (a :class:`ControllerPair` record)."""
+    base = re.sub(r"\W", "_", pair.name)
+    return f"run_loop__{base}{_source_tag(pair.master_step, pair.slave_step)}"
+
+
+def compiled_loop(pair):
+    """:func:`~bilateral.loop.run.run_loop` compiled for the controller pair ``pair``."""
+    key = (pair.name, pair.master_step, pair.slave_step)
+    loop = _LOOPS.get(key)
+    if loop is None:
+        name = specialisation_name(pair)
+        loop = njit(cache=True)(respecialise(_run.run_loop, name, master_step=pair.master_step,
+                                             slave_step=pair.slave_step))
+        _LOOPS[key] = loop
+    return loop
+
+
+def compiled_batch(pair):
+    """:func:`~bilateral.loop.run.run_batch` calling :func:`compiled_loop` of ``pair``."""
+    key = (pair.name, pair.master_step, pair.slave_step)
+    batch = _BATCHES.get(key)
+    if batch is None:
+        name = specialisation_name(pair).replace("run_loop__", "run_batch__", 1)
+        batch = njit(cache=True, parallel=True)(respecialise(
+            _run.run_batch, name, run_loop=compiled_loop(pair)))
+        _BATCHES[key] = batch
+    return batch

@@ -1,0 +1,196 @@
+"""The closed loop's template: one function for every controller pair, compiled once per pair.
+
+:func:`run_loop` calls the global names ``master_step`` and ``slave_step``; they name stubs
+here, and :mod:`bilateral.loop.assembly` compiles a copy of the loop for each controller pair
+with those names bound to the pair's compiled steps (no dispatch, nothing compiled that the
+scenario does not use). :func:`run_batch` runs many loops of one pair over threads.
+
+Arguments are grouped as tuples (numba passes them unboxed):
+
+``grid = (n_steps, dt, substeps, log_every, max_speed, sing_tol)``
+    ticks, control period [s], RK4 steps per tick, ticks per logged row, the joint speed that
+    stops a run [rad/s], the ``|sin q2|`` below which an arm is singular;
+``plant = (kin_m, theta_m, xhome_m, kin_s, theta_s, xhome_s)``
+    the true arms: link lengths [m], base parameters [kg m^2], home pose;
+``ctrl = (mp, mstate, sp, sstate)``
+    the controllers' packed parameters and states (updated in place).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit, prange
+
+from ..controllers.layout import N_MASTER_IN, N_MASTER_OUT, N_SLAVE_IN, N_SLAVE_OUT
+from ..interaction.models import alpha_0_tuple, environment_force_tuple, operator_force_alpha
+from .kernels import (
+    channel_read_slot, channel_send, log_estimates, log_row, master_inputs_into,
+    slave_inputs_into,
+)
+from .planar_plant import (
+    arm_task, interaction_tuple, joint_torque, mass_factor, master_qdd_factored, plant_rhs,
+    rk4_step, slave_qdd_factored, tuple3, tuple6, tuple12,
+)
+from .status import STATUS_OK, check_measured
+
+
+@njit(cache=True)
+def master_step(t, state, inputs, params, dt, out, meas):
+    raise ValueError("run_loop is a template: compile it for a controller pair "
+                     "(bilateral.loop.assembly.compiled_loop)")
+
+
+@njit(cache=True)
+def slave_step(t, state, inputs, params, dt, out, meas):
+    raise ValueError("run_loop is a template: compile it for a controller pair "
+                     "(bilateral.loop.assembly.compiled_loop)")
+
+
+@njit(cache=True, inline="always")
+def _alpha_at(t, t_alpha, alpha, inter):
+    """``alpha_0(t)`` and the time it is for, evaluated anew only if ``t`` is another time."""
+    if t != t_alpha:
+        return alpha_0_tuple(t, inter), t
+    return alpha, t_alpha
+
+
+@njit(cache=True, inline="always")
+def _integrate_tick(y, t, h, substeps, tau_m, tau_s, par, tr_m, L_m, jac_m, fh, tr_s, L_s,
+                    jac_s, fe, t_alpha, alpha):
+    """``substeps`` RK4 steps of both arms over one tick with the commands held.
+
+    Stage 1 of the first step is the measured state at ``t``: its kinematics (``tr_*``,
+    ``jac_*``), mass-matrix factors ``L_*`` and forces ``fh``, ``fe`` are reused. Returns the
+    new state and the last ``alpha_0`` evaluation ``(t_alpha, alpha)``.
+    """
+    theta_m, theta_s, inter = par[1], par[4], par[6]
+    h2 = 0.5 * h
+    h6 = h / 6.0
+    for sub in range(substeps):
+        ts = t + sub * h
+        if sub == 0:
+            qdd1_m = master_qdd_factored(theta_m, tr_m, L_m, jac_m, fh, y[3], y[4], y[5], tau_m)
+            qdd1_s = slave_qdd_factored(theta_s, tr_s, L_s, jac_s, fe, y[9], y[10], y[11],
+                                        tau_s)
+        else:
+            alpha, t_alpha = _alpha_at(ts, t_alpha, alpha, inter)
+            k1 = plant_rhs(alpha, y, tau_m, tau_s, par)
+            qdd1_m = (k1[3], k1[4], k1[5])
+            qdd1_s = (k1[9], k1[10], k1[11])
+        alpha, t_alpha = _alpha_at(ts + 0.5 * h, t_alpha, alpha, inter)
+        alpha_mid = alpha
+        alpha, t_alpha = _alpha_at(ts + h, t_alpha, alpha, inter)
+        y = rk4_step(y, qdd1_m, qdd1_s, alpha_mid, alpha, h, h2, h6, tau_m, tau_s, par)
+    return y, t_alpha, alpha
+
+
+@njit(cache=True)
+def run_loop(grid, y0, plant, inter, ctrl, delay_steps, log):
+    """Run the closed loop for ``grid[0]`` ticks, writing rows into ``log``.
+
+    ``log`` (C-contiguous) has at least ``ceil(n_steps / log_every)`` rows; rows that are not
+    reached (the run stopped early) are left untouched. Returns ``(rows, status, t_fail,
+    y_last)``: rows written, a ``STATUS_*`` code, the time of the failure [s] (NaN if none) and
+    the last good plant state.
+    """
+    n_steps, dt, substeps, log_every, max_speed, sing_tol = grid
+    kin_m, theta_m, xhome_m, kin_s, theta_s, xhome_s = plant
+    mp, mstate, sp, sstate = ctrl
+    par = (tuple3(kin_m), tuple6(theta_m), tuple3(xhome_m), tuple3(kin_s),
+           tuple6(theta_s), tuple3(xhome_s), interaction_tuple(inter))
+    kin_mt, theta_mt, xhome_mt, kin_st, theta_st, xhome_st, inter_t = par
+    y = tuple12(y0)
+    y_prev = y
+    min_ = np.empty(N_MASTER_IN)
+    mout = np.empty(N_MASTER_OUT)
+    sin_ = np.empty(N_SLAVE_IN)
+    sout = np.empty(N_SLAVE_OUT)
+    nbuf = delay_steps + 1
+    buf_sm = np.empty((nbuf, 6))   # slave -> master: x_s, f_e
+    buf_ms = np.empty((nbuf, 9))   # master -> slave: x_m, xd_m, a_m
+    flat = log.reshape(log.size)   # one row is N_COLUMNS consecutive values
+    ncol = log.shape[1]
+    h = dt / substeps
+    rows = 0
+    t_alpha = np.nan               # alpha_0 at the last time it was evaluated
+    alpha = (0.0, 0.0, 0.0)
+    slot = 0                       # channel row written at tick k: k % nbuf
+    next_log = 0                   # next tick to log: a multiple of log_every
+    # kinematics of the state at t_k (later computed right after each step, where the
+    # divergence check reuses sin q2)
+    tr_m, jac_m, xm, xdm = arm_task(y[0], y[1], y[2], y[3], y[4], y[5], kin_mt, xhome_mt)
+    tr_s, jac_s, xs, xds = arm_task(y[6], y[7], y[8], y[9], y[10], y[11], kin_st, xhome_st)
+    for k in range(n_steps):
+        t = k * dt
+        # 1. measurements
+        alpha, t_alpha = _alpha_at(t, t_alpha, alpha, inter_t)
+        fh = operator_force_alpha(alpha, xm[0], xm[1], xm[2], xdm[0], xdm[1], xdm[2], inter_t)
+        fe = environment_force_tuple(xs[0], xs[1], xs[2], xds[0], xds[1], xds[2], inter_t)
+        # RK4 stage 1's mass-matrix factors need only the measured angles: issued now, they
+        # execute under the controllers
+        L_m = mass_factor(theta_mt, tr_m)
+        L_s = mass_factor(theta_st, tr_s)
+        # 2. slave -> master through the channel
+        channel_send(buf_sm, slot, k, (xs[0], xs[1], xs[2], fe[0], fe[1], fe[2]))
+        rd = channel_read_slot(k, slot, delay_steps)
+        # 3. the controllers; the master's estimates are logged before their update
+        master_inputs_into(min_, xm, xdm, y, fh, buf_sm, rd)
+        logging = log_every > 0 and k == next_log
+        base = rows * ncol
+        if logging:
+            log_estimates(flat, base, mstate)
+        master_step(t, mstate, min_, mp, dt, mout, tr_m)
+        channel_send(buf_ms, slot, k, (xm[0], xm[1], xm[2], xdm[0], xdm[1], xdm[2],
+                                       mout[3], mout[4], mout[5]))
+        slave_inputs_into(sin_, xs, xds, y, fe, buf_ms, rd)
+        slave_step(t, sstate, sin_, sp, dt, sout, tr_s)
+        slot = slot + 1 if slot + 1 < nbuf else 0
+        # joint torques held over the tick
+        tau_m = joint_torque(jac_m, (mout[0], mout[1], mout[2]))
+        tau_s = joint_torque(jac_s, (sout[0], sout[1], sout[2]))
+        # 4. log (state at t_k and the commands applied over the tick)
+        if logging:
+            log_row(flat, base, t, y, xm, xs, xdm, xds, fh, fe, mout, sout)
+            rows += 1
+            next_log += log_every
+        # 5. integrate the plant
+        y_prev = y
+        y, t_alpha, alpha = _integrate_tick(y, t, h, substeps, tau_m, tau_s, par, tr_m, L_m,
+                                            jac_m, fh, tr_s, L_s, jac_s, fe, t_alpha, alpha)
+        # kinematics of the new state: the next tick's measurement, and sin q2 for the check
+        tr_m, jac_m, xm, xdm = arm_task(y[0], y[1], y[2], y[3], y[4], y[5], kin_mt, xhome_mt)
+        tr_s, jac_s, xs, xds = arm_task(y[6], y[7], y[8], y[9], y[10], y[11], kin_st,
+                                        xhome_st)
+        status = check_measured(y, tr_m[6], tr_s[6], max_speed, sing_tol)
+        if status != STATUS_OK:
+            return rows, status, (k + 1) * dt, np.array(y_prev)
+    return rows, STATUS_OK, np.nan, np.array(y)
+
+
+@njit(cache=True, parallel=True)
+def run_batch(order, grid, y0, plant, inter, mp, mp_len, mstate, sp, sp_len, sstate,
+              delay_steps, log, log_start, rows_out, status_out, t_fail_out, y_last_out):
+    """Run many closed loops of one controller pair in one call, over numba's threads.
+
+    Run ``r`` has the scalars ``grid[i][r]`` and the rows ``y0[r]``, ``plant[i][r]``, ... of
+    the 2-D arrays (``mp[r, :mp_len[r]]``: controller parameters of varying length); it logs
+    into ``log[log_start[r]:log_start[r + 1]]`` and its controller states ``mstate[r]``,
+    ``sstate[r]`` are updated in place. Runs start in the order ``order`` (longest first: with
+    a chunk size of 1, see :func:`bilateral.simulate_batch`, each thread takes the next run
+    when it is free, which balances the load). Writes ``rows_out``, ``status_out``,
+    ``t_fail_out``, ``y_last_out``.
+    """
+    n_steps, dt, substeps, log_every, max_speed, sing_tol = grid
+    kin_m, theta_m, xhome_m, kin_s, theta_s, xhome_s = plant
+    for j in prange(order.shape[0]):
+        r = order[j]
+        rows, status, t_fail, y_last = run_loop(
+            (n_steps[r], dt[r], substeps[r], log_every[r], max_speed[r], sing_tol), y0[r],
+            (kin_m[r], theta_m[r], xhome_m[r], kin_s[r], theta_s[r], xhome_s[r]), inter[r],
+            (mp[r, :mp_len[r]], mstate[r], sp[r, :sp_len[r]], sstate[r]), delay_steps[r],
+            log[log_start[r]:log_start[r + 1]])
+        rows_out[r] = rows
+        status_out[r] = status
+        t_fail_out[r] = t_fail
+        for i in range(y_last.shape[0]):
+            y_last_out[r, i] = y_last[i]

@@ -1,0 +1,281 @@
+"""The scenario's tables other than the parts' own: simulation grid, arms, interaction,
+channel, and the :class:`Scenario` that holds them all.
+
+The ``[controllers]`` table is generated from the controller-pair registry
+(:mod:`.controllers`); every other part's table is declared by the part.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import math
+from typing import Literal
+
+import numpy as np
+from pydantic import (
+    Field,
+    SerializeAsAny,
+    StrictInt,
+    ValidationError,
+    field_validator,
+    model_validator,
+)
+
+from ..specs import Matrix, Spec, Vector3, VectorOrScalar, finite, spd, vec3_or_scalar
+from ..errors import ScenarioError
+from .controllers import ControllersSpec, controllers_model
+from .dotted import set_dotted
+from .messages import format_error
+from .toml_text import dumps_toml
+
+class ArmSpec(Spec):
+    """One arm: the nominal model the controllers know, and how the true plant differs."""
+
+    masses: Vector3 = (1.0, 1.0, 1.0)
+    lengths: Vector3 = (0.8, 0.8, 0.3)
+    link_model: Literal["rod", "point"] = "rod"
+    home: Vector3 = (0.3, 1.4, -0.9)
+    q0: Vector3 | None = None
+    qd0: Vector3 = (0.0, 0.0, 0.0)
+    mass_error: VectorOrScalar = 0.0
+    true_masses: Vector3 | None = None
+    true_link_model: Literal["rod", "point"] | None = None
+
+    @field_validator("masses", "lengths", "true_masses")
+    @classmethod
+    def _positive(cls, v):
+        if v is not None:
+            finite(v)
+            if any(x <= 0 for x in v):
+                raise ValueError(f"expected values > 0, got {list(v)}")
+        return v
+
+    @field_validator("home", "q0", "qd0")
+    @classmethod
+    def _finite3(cls, v):
+        return v if v is None else finite(v)
+
+    @field_validator("mass_error")
+    @classmethod
+    def _mass_error(cls, v):
+        vec3_or_scalar(v)
+        if np.any(np.asarray(v, dtype=float) <= -1.0):
+            raise ValueError(f"expected finite values > -1 (true masses = masses (1 + "
+                             f"mass_error), one value or one per link), got {v}")
+        return v
+
+
+MAX_INTEGRATOR_STEPS = 500_000_000
+"""Default bound on the work of one run: control ticks x RK4 substeps (about 8 minutes on one
+core at the loop's 1,000,000 ticks per second); ``simulation.max_integrator_steps`` raises it."""
+
+LOG_ROW_BYTES = 52 * 8
+"""Memory of one logged row (52 float64 columns) [bytes]."""
+MAX_LOG_BYTES = 4 * 2**30
+"""Largest log a scenario may ask for [bytes]; decimate with ``simulation.log_every``."""
+
+
+class SimulationSpec(Spec):
+    """Time grid and integrator."""
+
+    duration: float = 20.0
+    dt: float = 1e-3
+    substeps: StrictInt = 1
+    log_every: StrictInt = 1
+    max_joint_speed: float = 100.0
+    max_integrator_steps: StrictInt = MAX_INTEGRATOR_STEPS
+
+    @field_validator("duration", "dt", "max_joint_speed")
+    @classmethod
+    def _positive(cls, v):
+        if not math.isfinite(v) or v <= 0:
+            raise ValueError(f"expected a finite value > 0, got {v}")
+        return v
+
+    @field_validator("substeps", "log_every", "max_integrator_steps")
+    @classmethod
+    def _count(cls, v):
+        if v < 1:
+            raise ValueError(f"expected an integer >= 1, got {v}")
+        return v
+
+    @model_validator(mode="after")
+    def _grid(self):
+        n = self.duration / self.dt
+        if abs(n - round(n)) > 1e-6 * max(1.0, n) or round(n) < 1:
+            raise ValueError(f"duration: expected a whole number (>= 1) of control periods dt = "
+                             f"{self.dt}, got duration/dt = {n:.6g}")
+        rows = -(-round(n) // self.log_every)
+        size = rows * LOG_ROW_BYTES
+        if size > MAX_LOG_BYTES:
+            raise ValueError(
+                f"duration: {self.duration:g} s at dt = {self.dt:g} s logs {rows:,} rows "
+                f"({size / 2**30:.3g} GiB); expected at most {MAX_LOG_BYTES / 2**30:g} GiB of log: "
+                f"raise simulation.log_every to at least "
+                f"{-(-round(n) * LOG_ROW_BYTES // MAX_LOG_BYTES)}")
+        work = round(n) * self.substeps
+        if work > self.max_integrator_steps:
+            raise ValueError(
+                f"duration: {self.duration:g} s at dt = {self.dt:g} s with substeps = "
+                f"{self.substeps} asks for {work:,} integrator steps (duration / dt x substeps); "
+                f"expected at most simulation.max_integrator_steps = "
+                f"{self.max_integrator_steps:,}: shorten simulation.duration, lower "
+                f"simulation.substeps, or raise simulation.max_integrator_steps")
+        return self
+
+    @property
+    def n_steps(self) -> int:
+        """Number of control ticks."""
+        return int(round(self.duration / self.dt))
+
+
+class Alpha0Spec(Spec):
+    """Operator's active force ``alpha_0(t) = amplitude sin(frequency t + phase) + bias``."""
+
+    amplitude: VectorOrScalar = 1.0
+    frequency: VectorOrScalar = 1.0
+    phase: VectorOrScalar = 0.0
+    bias: VectorOrScalar = 0.0
+
+    _v = field_validator("amplitude", "frequency", "phase", "bias")(
+        classmethod(lambda cls, v: vec3_or_scalar(v)))
+
+
+class InteractionSpec(Spec):
+    """Operator ``f_h = alpha_0(t) - alpha_m r_m`` and environment ``f_e = alpha_s r_s``."""
+
+    lam: Matrix = Field(1.0, alias="lambda")
+    alpha_m: float = 2.0
+    alpha_s: float = 1.0
+    alpha_0: Alpha0Spec = Alpha0Spec()
+
+    _l = field_validator("lam")(classmethod(lambda cls, v: spd(v)))
+
+    @field_validator("alpha_m")
+    @classmethod
+    def _alpha_m(cls, v):
+        if not math.isfinite(v) or v < 0:
+            raise ValueError(f"expected a finite value >= 0, got {v}")
+        return v
+
+    @field_validator("alpha_s")
+    @classmethod
+    def _alpha_s(cls, v):
+        if not math.isfinite(v):
+            raise ValueError(f"expected a finite value, got {v}")
+        return v
+
+
+class ChannelSpec(Spec):
+    """The communication channel; ``delay`` [s] in each direction, a multiple of ``dt``."""
+
+    kind: Literal["ideal", "delay"] = "ideal"
+    delay: float = 0.0
+
+    @field_validator("delay")
+    @classmethod
+    def _delay(cls, v):
+        if not math.isfinite(v) or v < 0:
+            raise ValueError(f"expected a finite value >= 0, got {v}")
+        return v
+
+
+PLOTS = ("position", "error", "velocity", "force")
+
+
+class Scenario(Spec):
+    """A complete, validated simulation description (SI units throughout)."""
+
+    name: str = "custom"
+    description: str = ""
+    seed: StrictInt = 0
+    figure: str = ""
+    simulation: SimulationSpec = SimulationSpec()
+    master: ArmSpec = ArmSpec()
+    slave: ArmSpec = ArmSpec()
+    interaction: InteractionSpec = InteractionSpec()
+    controllers: SerializeAsAny[ControllersSpec] = Field(default_factory=dict,
+                                                          validate_default=True)
+    channel: ChannelSpec = ChannelSpec()
+    plots: list[Literal["position", "error", "velocity", "force"]] = ["position", "error",
+                                                                       "velocity", "force"]
+
+    @field_validator("controllers", mode="wrap")
+    @classmethod
+    def _controllers(cls, v, handler):
+        # the [controllers] table is validated by the model generated from the registry
+        model = controllers_model()
+        if isinstance(v, model):
+            return v
+        if isinstance(v, ControllersSpec):
+            v = v.model_dump(by_alias=True, exclude_unset=True)
+        return model.model_validate(v)
+
+    @field_validator("name")
+    @classmethod
+    def _name(cls, v):
+        if not v.strip() or any(c in v for c in "/\\") or v.strip() in (".", ".."):
+            raise ValueError(f"expected a non-empty name without path separators (it names the "
+                             f"results folder), got {v!r}")
+        return v
+
+    @model_validator(mode="after")
+    def _consistent(self):
+        if self.channel.delay >= self.simulation.duration:
+            raise ValueError(f"channel.delay: expected less than simulation.duration = "
+                             f"{self.simulation.duration:g} s, got {self.channel.delay:g} s")
+        for side in ("master", "slave"):
+            qd0 = getattr(self, side).qd0
+            if max(abs(v) for v in qd0) > self.simulation.max_joint_speed:
+                raise ValueError(f"{side}.qd0: expected joint speeds <= simulation."
+                                 f"max_joint_speed = {self.simulation.max_joint_speed:g} rad/s, "
+                                 f"got {list(qd0)}")
+        d = self.channel.delay / self.simulation.dt
+        if abs(d - round(d)) > 1e-6 * max(1.0, d):
+            raise ValueError(f"channel.delay: expected a whole number of control periods dt = "
+                             f"{self.simulation.dt}, got delay/dt = {d:.6g}")
+        if self.channel.kind == "ideal" and self.channel.delay != 0:
+            raise ValueError(f"channel.delay: expected 0 for kind = 'ideal', got "
+                             f"{self.channel.delay} (use kind = 'delay')")
+        for side in ("master", "slave"):
+            arm = getattr(self, side)
+            for key in ("home", "q0"):
+                q = getattr(arm, key)
+                if q is not None and abs(math.sin(q[1])) < 0.02:
+                    raise ValueError(
+                        f"{side}.{key}: configuration is singular (|sin q2| = "
+                        f"{abs(math.sin(q[1])):.3g} < 0.02), got {list(q)}; expected an elbow "
+                        "bent away from 0 and pi")
+        return self
+
+    # ------------------------------------------------------------------ helpers
+    def resolved(self) -> dict:
+        """Every field the run reads, defaults included, as plain JSON-compatible data (the
+        controller tables of kinds other than the selected one are left out)."""
+        return self.model_dump(mode="json", by_alias=True)
+
+    def sha256(self) -> str:
+        """SHA-256 of the resolved scenario (canonical JSON)."""
+        text = json.dumps(self.resolved(), sort_keys=True, separators=(",", ":"))
+        return hashlib.sha256(text.encode()).hexdigest()
+
+    def to_toml(self) -> str:
+        """The resolved scenario as TOML text that loads back to the same scenario."""
+        return dumps_toml(self.resolved())
+
+    def replace(self, **overrides) -> "Scenario":
+        """A copy with dotted-key overrides, validated (``replace(**{"simulation.dt": 1e-4})``)."""
+        data = self.resolved()
+        for key, value in overrides.items():
+            set_dotted(data, key, value)
+        return validate_scenario(data)
+
+
+def validate_scenario(data: dict) -> Scenario:
+    """Validate a scenario given as nested dicts; raise :class:`ScenarioError` on the first
+    problem, with one line naming the field."""
+    try:
+        return Scenario.model_validate(data)
+    except ValidationError as exc:
+        raise ScenarioError(format_error(exc.errors()[0], Scenario)) from None

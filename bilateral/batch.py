@@ -20,7 +20,8 @@ import numba
 import numpy as np
 
 from .controllers.layout import N_MASTER_STATE, N_SLAVE_STATE
-from .controllers.registry import controller_pair
+from .channels import CHANNELS
+from .controllers import CONTROLLER_PAIRS
 from .loop import compiled_batch
 from .robots.planar3r import SINGULARITY_TOL
 from .scenario import Scenario, load_scenario
@@ -48,17 +49,25 @@ def _stack(runs: list[PackedRun], name: str, dtype=float) -> np.ndarray:
     return np.ascontiguousarray(np.array([getattr(r, name) for r in runs], dtype=dtype))
 
 
-def _stack_ragged(arrays: list[np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
-    width = max(a.shape[0] for a in arrays)
-    out = np.zeros((len(arrays), width))
+def _stack_ragged(arrays: list[np.ndarray], dtype=float) -> tuple[np.ndarray, np.ndarray]:
+    width = max(max(a.shape[0] for a in arrays), 1)
+    out = np.zeros((len(arrays), width), dtype=dtype)
     for i, a in enumerate(arrays):
         out[i, :a.shape[0]] = a
     return out, np.array([a.shape[0] for a in arrays], dtype=np.int64)
 
 
-def _run_group(pair: str, runs: list[PackedRun], log, starts, ends, rows, status, t_fail,
-               y_last, index) -> None:
-    """Run the packed ``runs`` of one controller pair in one compiled call; their logs go to
+def _stack_direction(runs: list[PackedRun], d: int) -> tuple:
+    ip, ip_len = _stack_ragged([r.chan[d].ip for r in runs], np.int64)
+    fp, fp_len = _stack_ragged([r.chan[d].fp for r in runs])
+    return (np.array([r.chan[d].rows for r in runs], dtype=np.int64),
+            np.array([r.chan[d].int_state for r in runs], dtype=np.int64), ip, ip_len, fp, fp_len)
+
+
+def _run_group(parts: tuple[str, str], runs: list[PackedRun], log, starts, ends, rows, status,
+               t_fail, y_last, index) -> None:
+    """Run the packed ``runs`` of one controller pair and channel in one compiled call; their
+    logs go to
     ``log[starts[j]:ends[j]]`` and their results to ``rows[index[j]]``, ... ."""
     n = len(runs)
     mp, mp_len = _stack_ragged([r.master_params for r in runs])
@@ -82,11 +91,12 @@ def _run_group(pair: str, runs: list[PackedRun], log, starts, ends, rows, status
             _stack(runs, "log_every", np.int64), _stack(runs, "max_speed"), SINGULARITY_TOL)
     plant = (_stack(runs, "kin_m"), _stack(runs, "theta_m"), _stack(runs, "xhome_m"),
              _stack(runs, "kin_s"), _stack(runs, "theta_s"), _stack(runs, "xhome_s"))
-    kernel = compiled_batch(controller_pair(pair))
+    kernel = compiled_batch(CONTROLLER_PAIRS.get(parts[0]), CHANNELS.get(parts[1]))
+    chan = _stack_direction(runs, 0) + _stack_direction(runs, 1)
     # chunks of one run: a free thread takes the next run (dynamic load balancing)
     with numba.parallel_chunksize(1):
         kernel(order, grid, _stack(runs, "y0"), plant, _stack(runs, "inter"), mp, mp_len,
-               mstate, sp, sp_len, sstate, _stack(runs, "delay_steps", np.int64), g_log,
+               mstate, sp, sp_len, sstate, chan, g_log,
                g_start, g_rows, g_status, g_fail, g_last)
     for j, i in enumerate(index):
         if not whole:
@@ -148,14 +158,14 @@ def simulate_batch(scenarios: Iterable, workers: int | None = None, *,
     t_fail = np.full(n, np.nan)
     y_last = np.empty((n, runs[0].y0.shape[0]))
     groups = {}
-    for i, r in enumerate(runs):  # one compiled call per controller pair
-        groups.setdefault(r.pair, []).append(i)
+    for i, r in enumerate(runs):  # one compiled call per combination of parts
+        groups.setdefault((r.pair, r.channel), []).append(i)
     threads = numba.get_num_threads()
     t0 = time.perf_counter()
     try:
         numba.set_num_threads(workers)
-        for pair, members in groups.items():
-            _run_group(pair, [runs[i] for i in members], log, log_start[members],
+        for parts, members in groups.items():
+            _run_group(parts, [runs[i] for i in members], log, log_start[members],
                        log_start[np.asarray(members) + 1], rows, status, t_fail, y_last,
                        np.asarray(members, dtype=np.int64))
     finally:

@@ -7,10 +7,11 @@ from typing import NamedTuple
 
 import numpy as np
 
+from .channels import ChannelSetup, build_channel
 from .controllers.build import build_controllers
-from .controllers.registry import controller_pair
 from .errors import SimulationDiverged
-from .loop import STATUS_MESSAGES, STATUS_OK, compiled_loop
+from .loop import STATUS_MESSAGES, STATUS_OK
+from .loop.assembly import loop_for
 from .plants import Arms, build_arm, build_interaction, initial_joint_state
 from .robots.planar3r import SINGULARITY_TOL
 from .scenario import Scenario, load_scenario
@@ -30,6 +31,7 @@ class PackedRun(NamedTuple):
     """
 
     pair: str
+    channel: str
     n_steps: int
     dt: float
     substeps: int
@@ -47,7 +49,7 @@ class PackedRun(NamedTuple):
     master_state0: np.ndarray
     slave_params: np.ndarray
     slave_state0: np.ndarray
-    delay_steps: int
+    chan: ChannelSetup
 
     @property
     def n_rows(self) -> int:
@@ -69,7 +71,9 @@ class PackedRun(NamedTuple):
         """Arguments of the compiled loop, with fresh copies of the controller states."""
         ctrl = (self.master_params, self.master_state0.copy(), self.slave_params,
                 self.slave_state0.copy())
-        return (self.grid, self.y0, self.plant, self.inter, ctrl, self.delay_steps, log)
+        ms, sm = self.chan
+        chan = (ms.rows, ms.int_state, ms.ip, ms.fp, sm.rows, sm.int_state, sm.ip, sm.fp)
+        return (self.grid, self.y0, self.plant, self.inter, ctrl, chan, log)
 
 
 def pack_scenario(scenario: Scenario) -> PackedRun:
@@ -81,7 +85,7 @@ def pack_scenario(scenario: Scenario) -> PackedRun:
     qm0, qdm0 = initial_joint_state(scenario.master)
     qs0, qds0 = initial_joint_state(scenario.slave)
     return PackedRun(
-        pair=scenario.controllers.kind,
+        pair=scenario.controllers.kind, channel=scenario.channel.kind,
         n_steps=sim.n_steps, dt=float(sim.dt), substeps=int(sim.substeps),
         log_every=int(sim.log_every), max_speed=float(sim.max_joint_speed),
         y0=np.concatenate([qm0, qdm0, qs0, qds0]),
@@ -90,7 +94,7 @@ def pack_scenario(scenario: Scenario) -> PackedRun:
         inter=inter.packed,
         master_params=ctrl.master_params, master_state0=ctrl.master_state0,
         slave_params=ctrl.slave_params, slave_state0=ctrl.slave_state0,
-        delay_steps=int(round(scenario.channel.delay / sim.dt)))
+        chan=build_channel(scenario.channel, sim))
 
 
 def make_trace(scenario: Scenario, log: np.ndarray, rows: int, status: int, t_fail: float,
@@ -129,7 +133,7 @@ def simulate(scenario, *, raise_on_divergence: bool = False) -> Trace:
     run = pack_scenario(scenario)
     # every row up to ``rows`` is written by the loop; a diverged run is cut to ``rows``
     log = np.empty((run.n_rows, N_COLUMNS))
-    run_loop = compiled_loop(controller_pair(run.pair))
+    run_loop = loop_for(scenario)
     t0 = time.perf_counter()
     rows, status, t_fail, y_last = run_loop(*run.loop_args(log))
     wall = time.perf_counter() - t0

@@ -30,12 +30,33 @@ class _Parser(argparse.ArgumentParser):
         self.exit(EXIT_BAD_INPUT, f"bilateral: error: {message}\n")
 
 
+def _plugin_args(argv: list[str]) -> list[str]:
+    """The values of every ``--plugin X`` / ``--plugin=X`` before the subcommand."""
+    out, i = [], 0
+    while i < len(argv):
+        arg = argv[i]
+        if arg == "--plugin" and i + 1 < len(argv):
+            out.append(argv[i + 1])
+            i += 2
+            continue
+        if arg.startswith("--plugin="):
+            out.append(arg.split("=", 1)[1])
+        elif not arg.startswith("-"):
+            break  # the subcommand: its options are its own
+        i += 1
+    return out
+
+
 def build_parser() -> argparse.ArgumentParser:
     from .. import __version__
 
     parser = _Parser(prog="bilateral", description="Simulate, analyse and compare bilateral "
                      "teleoperation controllers.")
     parser.add_argument("--version", action="version", version=f"bilateral {__version__}")
+    parser.add_argument("--plugin", action="append", default=[], metavar="FILE_OR_MODULE",
+                        help="import a plug-in that registers parts (a .py file or a module "
+                             "name; repeatable; also $BILATERAL_PLUGINS and installed "
+                             "'bilateral.plugins' entry points)")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     for name in SUBCOMMANDS:
         try:
@@ -50,6 +71,14 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: list[str] | None = None) -> int:
     """Run the command line on ``argv``; returns the exit status (never raises for bad input)."""
+    from ..plugins import load_plugins
+
+    argv = list(sys.argv[1:] if argv is None else argv)
+    try:
+        load_plugins(_plugin_args(argv))  # before the parsers: their choices name the parts
+    except (ParameterError, ParameterTypeError) as exc:
+        print(f"bilateral: error: {exc}", file=sys.stderr)
+        return EXIT_BAD_INPUT
     parser = build_parser()
     try:
         args = parser.parse_args(argv)

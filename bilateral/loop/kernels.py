@@ -1,5 +1,5 @@
-"""Small kernels of one control tick, inlined into the loop: the channel's ring buffer, the
-controllers' input vectors and one logged row.
+"""Small kernels of one control tick, inlined into the loop: the controllers' input vectors
+and one logged row (the channel's kernels are the channel's own, :mod:`bilateral.channels`).
 
 Layouts come from one declaration each: the controllers' inputs from
 :mod:`bilateral.controllers.layout`, the trace's columns from :mod:`bilateral.trace_layout`.
@@ -19,31 +19,6 @@ from ..trace_layout import (
     COL_AM, COL_FE, COL_FH, COL_FM, COL_FS, COL_QDM, COL_QDS, COL_QM, COL_QS, COL_S,
     COL_T, COL_THETA, COL_VM, COL_VS, COL_XM, COL_XR, COL_XS,
 )
-
-
-@njit(cache=True, inline="always")
-def channel_send(buf, slot, k, packet):
-    """Write ``packet`` (a tuple of floats) into row ``slot`` of the ring buffer ``buf``.
-
-    At the first tick (``k = 0``) every row gets it: the channel starts out holding the first
-    packet, so a delayed receiver reads it until the first delayed packet arrives.
-    """
-    for i in range(len(packet)):
-        buf[slot, i] = packet[i]
-    if k == 0:
-        for j in range(buf.shape[0]):
-            for i in range(len(packet)):
-                buf[j, i] = packet[i]
-
-
-@njit(cache=True, inline="always")
-def channel_read_slot(k, slot, delay_steps):
-    """Row of the ring buffer (``delay_steps + 1`` rows, written at row ``k % (delay_steps +
-    1)``) that holds the packet sent ``delay_steps`` ticks before tick ``k`` (the first packet
-    while ``k < delay_steps``)."""
-    if k < delay_steps:
-        return 0
-    return slot + 1 if slot + 1 < delay_steps + 1 else 0
 
 
 @njit(cache=True, inline="always")

@@ -13,7 +13,13 @@ Arguments are grouped as tuples (numba passes them unboxed):
 ``plant = (kin_m, theta_m, xhome_m, kin_s, theta_s, xhome_s)``
     the true arms: link lengths [m], base parameters [kg m^2], home pose;
 ``ctrl = (mp, mstate, sp, sstate)``
-    the controllers' packed parameters and states (updated in place).
+    the controllers' packed parameters and states (updated in place);
+``chan = (rows_ms, ncs_ms, ip_ms, fp_ms, rows_sm, ncs_sm, ip_sm, fp_sm)``
+    each direction of the channel (master -> slave, slave -> master): ring-buffer rows,
+    integer-state entries and parameters (:mod:`bilateral.channels.registry`).
+
+The channel's kernels are the global names ``channel_send`` and ``channel_receive``, bound per
+channel like the controllers' steps.
 """
 
 from __future__ import annotations
@@ -23,15 +29,26 @@ from numba import njit, prange
 
 from ..controllers.layout import N_MASTER_IN, N_MASTER_OUT, N_SLAVE_IN, N_SLAVE_OUT
 from ..interaction.models import alpha_0_tuple, environment_force_tuple, operator_force_alpha
-from .kernels import (
-    channel_read_slot, channel_send, log_estimates, log_row, master_inputs_into,
-    slave_inputs_into,
-)
+from .kernels import log_estimates, log_row, master_inputs_into, slave_inputs_into
 from .planar_plant import (
     arm_task, interaction_tuple, joint_torque, mass_factor, master_qdd_factored, plant_rhs,
     rk4_step, slave_qdd_factored, tuple3, tuple6, tuple12,
 )
 from .status import STATUS_OK, check_measured
+
+
+@njit(cache=True)
+def channel_send(k, buf, cs, packet, ip, fp):
+    raise ValueError("run_loop is a template: compile it for a channel "
+                     "(bilateral.loop.assembly.compiled_loop)")
+
+
+@njit(cache=True)
+def channel_receive(k, buf, cs, ip, fp):
+    if k >= 0:
+        raise ValueError("run_loop is a template: compile it for a channel "
+                         "(bilateral.loop.assembly.compiled_loop)")
+    return 0
 
 
 @njit(cache=True)
@@ -85,7 +102,7 @@ def _integrate_tick(y, t, h, substeps, tau_m, tau_s, par, tr_m, L_m, jac_m, fh, 
 
 
 @njit(cache=True)
-def run_loop(grid, y0, plant, inter, ctrl, delay_steps, log):
+def run_loop(grid, y0, plant, inter, ctrl, chan, log):
     """Run the closed loop for ``grid[0]`` ticks, writing rows into ``log``.
 
     ``log`` (C-contiguous) has at least ``ceil(n_steps / log_every)`` rows; rows that are not
@@ -96,6 +113,7 @@ def run_loop(grid, y0, plant, inter, ctrl, delay_steps, log):
     n_steps, dt, substeps, log_every, max_speed, sing_tol = grid
     kin_m, theta_m, xhome_m, kin_s, theta_s, xhome_s = plant
     mp, mstate, sp, sstate = ctrl
+    rows_ms, ncs_ms, ip_ms, fp_ms, rows_sm, ncs_sm, ip_sm, fp_sm = chan
     par = (tuple3(kin_m), tuple6(theta_m), tuple3(xhome_m), tuple3(kin_s),
            tuple6(theta_s), tuple3(xhome_s), interaction_tuple(inter))
     kin_mt, theta_mt, xhome_mt, kin_st, theta_st, xhome_st, inter_t = par
@@ -105,16 +123,16 @@ def run_loop(grid, y0, plant, inter, ctrl, delay_steps, log):
     mout = np.empty(N_MASTER_OUT)
     sin_ = np.empty(N_SLAVE_IN)
     sout = np.empty(N_SLAVE_OUT)
-    nbuf = delay_steps + 1
-    buf_sm = np.empty((nbuf, 6))   # slave -> master: x_s, f_e
-    buf_ms = np.empty((nbuf, 9))   # master -> slave: x_m, xd_m, a_m
+    buf_sm = np.empty((rows_sm, 6))   # slave -> master: x_s, f_e
+    buf_ms = np.empty((rows_ms, 9))   # master -> slave: x_m, xd_m, a_m
+    cs_sm = np.zeros(ncs_sm, dtype=np.int64)
+    cs_ms = np.zeros(ncs_ms, dtype=np.int64)
     flat = log.reshape(log.size)   # one row is N_COLUMNS consecutive values
     ncol = log.shape[1]
     h = dt / substeps
     rows = 0
     t_alpha = np.nan               # alpha_0 at the last time it was evaluated
     alpha = (0.0, 0.0, 0.0)
-    slot = 0                       # channel row written at tick k: k % nbuf
     next_log = 0                   # next tick to log: a multiple of log_every
     # kinematics of the state at t_k (later computed right after each step, where the
     # divergence check reuses sin q2)
@@ -131,20 +149,21 @@ def run_loop(grid, y0, plant, inter, ctrl, delay_steps, log):
         L_m = mass_factor(theta_mt, tr_m)
         L_s = mass_factor(theta_st, tr_s)
         # 2. slave -> master through the channel
-        channel_send(buf_sm, slot, k, (xs[0], xs[1], xs[2], fe[0], fe[1], fe[2]))
-        rd = channel_read_slot(k, slot, delay_steps)
+        channel_send(k, buf_sm, cs_sm, (xs[0], xs[1], xs[2], fe[0], fe[1], fe[2]), ip_sm,
+                     fp_sm)
+        rd_sm = channel_receive(k, buf_sm, cs_sm, ip_sm, fp_sm)
         # 3. the controllers; the master's estimates are logged before their update
-        master_inputs_into(min_, xm, xdm, y, fh, buf_sm, rd)
+        master_inputs_into(min_, xm, xdm, y, fh, buf_sm, rd_sm)
         logging = log_every > 0 and k == next_log
         base = rows * ncol
         if logging:
             log_estimates(flat, base, mstate)
         master_step(t, mstate, min_, mp, dt, mout, tr_m)
-        channel_send(buf_ms, slot, k, (xm[0], xm[1], xm[2], xdm[0], xdm[1], xdm[2],
-                                       mout[3], mout[4], mout[5]))
-        slave_inputs_into(sin_, xs, xds, y, fe, buf_ms, rd)
+        channel_send(k, buf_ms, cs_ms, (xm[0], xm[1], xm[2], xdm[0], xdm[1], xdm[2],
+                                        mout[3], mout[4], mout[5]), ip_ms, fp_ms)
+        rd_ms = channel_receive(k, buf_ms, cs_ms, ip_ms, fp_ms)
+        slave_inputs_into(sin_, xs, xds, y, fe, buf_ms, rd_ms)
         slave_step(t, sstate, sin_, sp, dt, sout, tr_s)
-        slot = slot + 1 if slot + 1 < nbuf else 0
         # joint torques held over the tick
         tau_m = joint_torque(jac_m, (mout[0], mout[1], mout[2]))
         tau_s = joint_torque(jac_s, (sout[0], sout[1], sout[2]))
@@ -169,7 +188,7 @@ def run_loop(grid, y0, plant, inter, ctrl, delay_steps, log):
 
 @njit(cache=True, parallel=True)
 def run_batch(order, grid, y0, plant, inter, mp, mp_len, mstate, sp, sp_len, sstate,
-              delay_steps, log, log_start, rows_out, status_out, t_fail_out, y_last_out):
+              chan, log, log_start, rows_out, status_out, t_fail_out, y_last_out):
     """Run many closed loops of one controller pair in one call, over numba's threads.
 
     Run ``r`` has the scalars ``grid[i][r]`` and the rows ``y0[r]``, ``plant[i][r]``, ... of
@@ -178,16 +197,21 @@ def run_batch(order, grid, y0, plant, inter, mp, mp_len, mstate, sp, sp_len, sst
     ``sstate[r]`` are updated in place. Runs start in the order ``order`` (longest first: with
     a chunk size of 1, see :func:`bilateral.simulate_batch`, each thread takes the next run
     when it is free, which balances the load). Writes ``rows_out``, ``status_out``,
-    ``t_fail_out``, ``y_last_out``.
+    ``t_fail_out``, ``y_last_out``. ``chan`` holds, per direction, ``rows``, ``ncs`` (one
+    value per run), ``ip``, its lengths, ``fp``, its lengths.
     """
     n_steps, dt, substeps, log_every, max_speed, sing_tol = grid
     kin_m, theta_m, xhome_m, kin_s, theta_s, xhome_s = plant
+    rows_ms, ncs_ms, ip_ms, ip_ms_len, fp_ms, fp_ms_len = chan[0:6]
+    rows_sm, ncs_sm, ip_sm, ip_sm_len, fp_sm, fp_sm_len = chan[6:12]
     for j in prange(order.shape[0]):
         r = order[j]
         rows, status, t_fail, y_last = run_loop(
             (n_steps[r], dt[r], substeps[r], log_every[r], max_speed[r], sing_tol), y0[r],
             (kin_m[r], theta_m[r], xhome_m[r], kin_s[r], theta_s[r], xhome_s[r]), inter[r],
-            (mp[r, :mp_len[r]], mstate[r], sp[r, :sp_len[r]], sstate[r]), delay_steps[r],
+            (mp[r, :mp_len[r]], mstate[r], sp[r, :sp_len[r]], sstate[r]),
+            (rows_ms[r], ncs_ms[r], ip_ms[r, :ip_ms_len[r]], fp_ms[r, :fp_ms_len[r]],
+             rows_sm[r], ncs_sm[r], ip_sm[r, :ip_sm_len[r]], fp_sm[r, :fp_sm_len[r]]),
             log[log_start[r]:log_start[r + 1]])
         rows_out[r] = rows
         status_out[r] = status

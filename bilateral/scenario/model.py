@@ -7,6 +7,7 @@ The ``[controllers]`` table is generated from the controller-pair registry
 
 from __future__ import annotations
 
+import difflib
 import hashlib
 import json
 import math
@@ -23,7 +24,8 @@ from pydantic import (
 )
 
 from ..specs import Matrix, Spec, Vector3, VectorOrScalar, finite, spd, vec3_or_scalar
-from ..errors import ScenarioError
+from ..channels import CHANNELS, ChannelSpec
+from ..errors import ParameterError, ScenarioError
 from .controllers import ControllersSpec, controllers_model
 from .dotted import set_dotted
 from .messages import format_error
@@ -167,20 +169,6 @@ class InteractionSpec(Spec):
         return v
 
 
-class ChannelSpec(Spec):
-    """The communication channel; ``delay`` [s] in each direction, a multiple of ``dt``."""
-
-    kind: Literal["ideal", "delay"] = "ideal"
-    delay: float = 0.0
-
-    @field_validator("delay")
-    @classmethod
-    def _delay(cls, v):
-        if not math.isfinite(v) or v < 0:
-            raise ValueError(f"expected a finite value >= 0, got {v}")
-        return v
-
-
 PLOTS = ("position", "error", "velocity", "force")
 
 
@@ -197,7 +185,7 @@ class Scenario(Spec):
     interaction: InteractionSpec = InteractionSpec()
     controllers: SerializeAsAny[ControllersSpec] = Field(default_factory=dict,
                                                           validate_default=True)
-    channel: ChannelSpec = ChannelSpec()
+    channel: SerializeAsAny[ChannelSpec] = Field(default_factory=dict, validate_default=True)
     plots: list[Literal["position", "error", "velocity", "force"]] = ["position", "error",
                                                                        "velocity", "force"]
 
@@ -212,6 +200,32 @@ class Scenario(Spec):
             v = v.model_dump(by_alias=True, exclude_unset=True)
         return model.model_validate(v)
 
+    @field_validator("channel", mode="wrap")
+    @classmethod
+    def _channel(cls, v, handler):
+        # the [channel] table is validated by the spec of the channel its kind names
+        if isinstance(v, ChannelSpec) and type(v) is not ChannelSpec:
+            return v
+        if isinstance(v, ChannelSpec):
+            v = v.model_dump(by_alias=True, exclude_unset=True)
+        if not isinstance(v, dict):
+            return handler(v)
+        kind = v.get("kind", ChannelSpec.model_fields["kind"].default)
+        if not isinstance(kind, str) or kind not in CHANNELS:
+            try:
+                CHANNELS.get(kind)
+            except ParameterError as exc:
+                raise ValueError(f"kind: {str(exc).split(': ', 1)[1]}") from None
+        spec = CHANNELS.get(kind).spec
+        valid = [f.alias or n for n, f in spec.model_fields.items()]
+        for key in v:
+            if key not in valid:
+                close = difflib.get_close_matches(str(key), valid, n=1, cutoff=0.5)
+                hint = f" (did you mean 'channel.{close[0]}'?)" if close else ""
+                raise ValueError(f"{key}: unknown key for kind = {kind!r}{hint}; expected one "
+                                 f"of {', '.join(valid)}")
+        return spec.model_validate(v)
+
     @field_validator("name")
     @classmethod
     def _name(cls, v):
@@ -222,22 +236,18 @@ class Scenario(Spec):
 
     @model_validator(mode="after")
     def _consistent(self):
-        if self.channel.delay >= self.simulation.duration:
-            raise ValueError(f"channel.delay: expected less than simulation.duration = "
-                             f"{self.simulation.duration:g} s, got {self.channel.delay:g} s")
+        check = CHANNELS.get(self.channel.kind).check
+        if check is not None:
+            try:
+                check(self.channel, self.simulation)
+            except ValueError as exc:
+                raise ValueError(f"channel.{exc}") from None
         for side in ("master", "slave"):
             qd0 = getattr(self, side).qd0
             if max(abs(v) for v in qd0) > self.simulation.max_joint_speed:
                 raise ValueError(f"{side}.qd0: expected joint speeds <= simulation."
                                  f"max_joint_speed = {self.simulation.max_joint_speed:g} rad/s, "
                                  f"got {list(qd0)}")
-        d = self.channel.delay / self.simulation.dt
-        if abs(d - round(d)) > 1e-6 * max(1.0, d):
-            raise ValueError(f"channel.delay: expected a whole number of control periods dt = "
-                             f"{self.simulation.dt}, got delay/dt = {d:.6g}")
-        if self.channel.kind == "ideal" and self.channel.delay != 0:
-            raise ValueError(f"channel.delay: expected 0 for kind = 'ideal', got "
-                             f"{self.channel.delay} (use kind = 'delay')")
         for side in ("master", "slave"):
             arm = getattr(self, side)
             for key in ("home", "q0"):

@@ -223,7 +223,7 @@ def _reference_trace(scenario):
         r.n_steps, r.dt, r.substeps, r.log_every, r.max_speed, SINGULARITY_TOL, r.y0,
         r.kin_m, r.theta_m, r.xhome_m, r.kin_s, r.theta_s, r.xhome_s, r.inter,
         0, r.master_params, r.master_state0.copy(), 0, r.slave_params,
-        r.slave_state0.copy(), r.delay_steps, log)
+        r.slave_state0.copy(), int(round(scenario.channel.delay / r.dt)), log)
     return log[:rows], status, t_fail, y_last
 
 
@@ -245,20 +245,23 @@ def test_diverging_variant_really_diverges():
 
 
 def test_each_pair_compiles_its_own_loop():
-    # one specialisation per controller pair, cached per process; no dispatch inside
+    # one specialisation per controller pair and channel, cached per process; no dispatch
+    from bilateral.channels import CHANNELS
     from bilateral.loop import compiled_loop
     from bilateral.loop.assembly import specialisation_name
 
     proposed, pp = controller_pair("proposed"), controller_pair("position-position")
-    assert compiled_loop(proposed) is compiled_loop(proposed)
-    assert compiled_loop(proposed) is not compiled_loop(pp)
-    assert specialisation_name(proposed) == "run_loop__proposed"
-    assert specialisation_name(pp) == "run_loop__position_position"
+    ideal, delay = CHANNELS.get("ideal"), CHANNELS.get("delay")
+    assert compiled_loop(proposed, ideal) is compiled_loop(proposed, ideal)
+    assert compiled_loop(proposed, ideal) is not compiled_loop(pp, ideal)
+    assert compiled_loop(proposed, ideal) is not compiled_loop(proposed, delay)
+    assert specialisation_name(proposed, ideal) == "run_loop__proposed__ideal"
+    assert specialisation_name(pp, delay) == "run_loop__position_position__delay"
 
 
 def test_the_loop_template_refuses_to_run_uncompiled_for_a_pair():
     from bilateral.loop.run import run_loop
 
     r = pack_scenario(variant("fig4"))
-    with pytest.raises(ValueError, match="compile it for a controller pair"):
+    with pytest.raises(ValueError, match="compile it for a (controller pair|channel)"):
         run_loop(*r.loop_args(np.empty((r.n_rows, N_COLUMNS))))

@@ -1,0 +1,139 @@
+"""The channel registry: what each side sends, and what the other side receives, per tick.
+
+A channel carries two streams of packets per control tick: slave -> master ``(x_s, f_e)`` and
+master -> slave ``(x_m, xd_m, a_m)``. Each direction has a ring buffer ``buf`` (float64, one
+packet per row), a small integer state ``cs`` (int64) and the channel's parameters ``ip``
+(int64) and ``fp`` (float64), and two compiled kernels:
+
+``send(k, buf, cs, packet, ip, fp)``
+    tick ``k`` (time ``k dt``) hands the channel ``packet`` (a tuple of floats);
+``receive(k, buf, cs, ip, fp) -> row``
+    called once per tick, after ``send``: the row of ``buf`` that holds what the other side
+    receives at tick ``k`` (a channel that transforms packets, such as wave variables, writes
+    its result into a row of its own and returns that row).
+
+A channel's record: ``name`` (the value of ``channel.kind``), ``summary``, ``spec`` (its
+``[channel]`` table, a subclass of :class:`ChannelSpec` whose ``kind`` is a ``Literal`` of its
+name), ``build(spec, simulation) -> ChannelSetup``, ``send``, ``receive``, and ``check(spec,
+simulation)``, the consistency checks with the time grid (raise ``ValueError("delay: ...")``
+naming the key). The loop is compiled once per (controller pair, channel).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import NamedTuple
+
+import numpy as np
+
+from ..errors import ParameterError, ParameterTypeError
+from ..registry import Registry
+from ..specs import Spec
+
+KERNEL_PARAMETERS = {"send": ("k", "buf", "cs", "packet", "ip", "fp"),
+                     "receive": ("k", "buf", "cs", "ip", "fp")}
+
+
+class ChannelSpec(Spec):
+    """Base of every channel's ``[channel]`` table."""
+
+    kind: str = "ideal"
+
+
+class DirectionSetup(NamedTuple):
+    """One direction of a channel, ready for the loop.
+
+    Attributes
+    ----------
+    rows : int
+        Rows of the ring buffer (packets held at once), >= 1.
+    int_state : int
+        Entries of the integer state ``cs``, >= 1 (zeros at ``t = 0``).
+    ip : ndarray of int64
+        Integer parameters.
+    fp : ndarray of float64
+        Float parameters.
+    """
+
+    rows: int
+    int_state: int
+    ip: np.ndarray
+    fp: np.ndarray
+
+
+class ChannelSetup(NamedTuple):
+    """Both directions of a channel: master -> slave and slave -> master."""
+
+    master_to_slave: DirectionSetup
+    slave_to_master: DirectionSetup
+
+
+@dataclass(frozen=True)
+class Channel:
+    """One registered channel model (see the module doc for each field)."""
+
+    name: str
+    summary: str
+    spec: type
+    build: Callable
+    send: object
+    receive: object
+    check: Callable | None = None
+    docs: str = ""
+    module: str = ""
+
+
+CHANNELS: Registry[Channel] = Registry("channel", "channel.kind")
+"""Every registered channel model, by ``channel.kind``."""
+
+
+def _check_kernel(name: str, which: str, func) -> None:
+    import inspect
+
+    py = getattr(func, "py_func", None)
+    if py is None:
+        raise ParameterTypeError(f"channel {name!r}: {which} must be a numba-compiled function "
+                                 f"(@njit), got {type(func).__name__}")
+    expected = KERNEL_PARAMETERS[which]
+    if len(inspect.signature(py).parameters) != len(expected):
+        raise ParameterError(f"channel {name!r}: {which} must take {len(expected)} parameters "
+                             f"({', '.join(expected)})")
+
+
+def register_channel(channel: Channel, *, replace: bool = False) -> Channel:
+    """Register a channel model; returns it.
+
+    Raises
+    ------
+    ParameterError, ParameterTypeError
+        Kernels not compiled or with the wrong parameters, a spec that is not a
+        :class:`ChannelSpec` or whose ``kind`` default is not the channel's name, a taken name.
+    """
+    if not isinstance(channel, Channel):
+        raise ParameterTypeError(f"register_channel: expected a Channel, got "
+                                 f"{type(channel).__name__}")
+    _check_kernel(channel.name, "send", channel.send)
+    _check_kernel(channel.name, "receive", channel.receive)
+    if not (isinstance(channel.spec, type) and issubclass(channel.spec, ChannelSpec)):
+        raise ParameterTypeError(f"channel {channel.name!r}: spec must be a subclass of "
+                                 "ChannelSpec")
+    if channel.spec.model_fields["kind"].default != channel.name:
+        raise ParameterError(f"channel {channel.name!r}: its spec's kind must default to "
+                             f"{channel.name!r}")
+    return CHANNELS.register(channel, replace=replace)
+
+
+def build_channel(spec: ChannelSpec, simulation) -> ChannelSetup:
+    """The loop's setup of the channel ``spec`` (its record's builder, shapes checked)."""
+    channel = CHANNELS.get(spec.kind)
+    setup = channel.build(spec, simulation)
+    for direction in setup:
+        if direction.rows < 1 or direction.int_state < 1:
+            raise ParameterError(f"channel {channel.name!r}: build returned rows = "
+                                 f"{direction.rows}, int_state = {direction.int_state}; "
+                                 "expected both >= 1")
+    return ChannelSetup(*(DirectionSetup(int(d.rows), int(d.int_state),
+                                         np.ascontiguousarray(d.ip, dtype=np.int64),
+                                         np.ascontiguousarray(d.fp, dtype=np.float64))
+                          for d in setup))

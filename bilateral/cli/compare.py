@@ -5,13 +5,13 @@ from __future__ import annotations
 
 
 def register(sub) -> None:
-    from ..scenario import CONTROLLER_KINDS
+    from ..compare import controller_kinds
 
+    kinds = ",".join(controller_kinds())
     p = sub.add_parser("compare", help="run several controllers on one scenario and compare them")
     p.add_argument("scenario", help="built-in name (see `bilateral list`) or a .toml file")
-    p.add_argument("--controllers", default=",".join(CONTROLLER_KINDS), metavar="LIST",
-                   help=f"comma-separated controller kinds (default: all: "
-                        f"{','.join(CONTROLLER_KINDS)})")
+    p.add_argument("--controllers", default=kinds, metavar="LIST",
+                   help=f"comma-separated controller kinds (default: all: {kinds})")
     p.add_argument("--uncertainty", default="0,0.15,0.3", metavar="LIST",
                    help="comma-separated mass uncertainty levels u; both true plants get masses "
                         "nominal*(1+u) (default: 0,0.15,0.3)")

@@ -1,0 +1,115 @@
+"""Writing a comparison's results folder: :func:`compare`.
+
+The files are listed in :mod:`bilateral.compare`; ``comparison.json`` is written last, so a
+folder where it exists holds a complete comparison.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+from pathlib import Path
+
+from ..errors import ScenarioError
+from ..metrics import provenance
+from ..results import atomic_write_json, atomic_write_text, save_figure
+from .figures import plot_overlay
+from .measure import METRICS
+from .run import run_scenarios
+from .scenarios import DEFAULT_UNCERTAINTIES, plan_comparison
+from .tables import comparison_csv, comparison_markdown, verdicts
+
+
+def _level_tag(u: float) -> str:
+    return f"u{u:.2f}".replace("-", "m")
+
+
+def _config_hash(scenarios: dict, kinds, levels) -> str:
+    text = json.dumps({"runs": {f"{k}@{u!r}": s.sha256() for (k, u), s in scenarios.items()},
+                       "kinds": list(kinds), "levels": list(levels)}, sort_keys=True)
+    return hashlib.sha256(text.encode()).hexdigest()
+
+
+def compare(source, controllers=None, uncertainties=DEFAULT_UNCERTAINTIES, out=None,
+            overrides=None, figures: bool = True, force: bool = False) -> dict:
+    """Run :func:`bilateral.compare.run_comparison` and write its results into ``out`` (see
+    :mod:`bilateral.compare`).
+
+    Parameters
+    ----------
+    source : Scenario, dict, str or Path
+        The scenario (a built-in name or a TOML file).
+    controllers : str or sequence of str, optional
+        Controller kinds, e.g. ``"proposed,model-based"``; default every kind.
+    uncertainties : str or sequence of float
+        Mass uncertainty levels ``u`` [-].
+    out : str or Path
+        Results folder.
+    overrides : dict or list of str, optional
+        ``key=value`` overrides of the scenario.
+    figures : bool
+        Write the overlay figures.
+    force : bool
+        Overwrite a folder that holds another comparison.
+
+    Returns
+    -------
+    dict
+        ``rows``, ``verdicts``, ``markdown``, ``unused_parameters``, ``files`` (relative to
+        ``out``), ``config_sha256``, ``provenance`` and ``out``.
+
+    Raises
+    ------
+    ScenarioError
+        Bad controller names, uncertainty levels or scenario; ``out`` holding another
+        comparison without ``force``.
+    """
+    kinds, levels, data, unused, scenarios = plan_comparison(source, controllers, uncertainties,
+                                                             overrides)
+    digest = _config_hash(scenarios, kinds, levels)
+    out = Path(out if out is not None else f"results/compare-{data.get('name', 'custom')}")
+    done = out / "comparison.json"
+    if done.exists():
+        from ..results import _read_json_dict
+
+        old = (_read_json_dict(done) or {}).get("config_sha256")
+        if old != digest and not force:
+            raise ScenarioError(f"--out {str(out)!r}: holds another comparison; expected an "
+                                "empty folder, the same comparison, or --force")
+        done.unlink()  # until the new comparison completes, the folder holds no complete one
+    out.mkdir(parents=True, exist_ok=True)
+
+    rows, traces = run_scenarios(scenarios, kinds, levels)
+    files = []
+    for (k, u), sc in scenarios.items():
+        path = out / "scenarios" / f"{k}_{_level_tag(u)}.toml"
+        atomic_write_text(path, sc.to_toml())
+        files.append(str(path.relative_to(out)))
+    name = data.get("name", "custom")
+    if figures:
+        for u in levels:
+            group = {k: traces[(k, u)] for k in kinds}
+            for signal, stem, what in (("error", "tracking_error", "Tracking error"),
+                                       ("force", "force_error", "Force error")):
+                fig, _ = plot_overlay(group, signal, f"{what} — {name}, mass uncertainty "
+                                                     f"u = {u:g}")
+                path = out / f"{stem}_{_level_tag(u)}.png"
+                save_figure(fig, path)
+                files.append(path.name)
+    markdown = comparison_markdown(rows)
+    units = ", ".join(f"{n} [{unit}]" for n, unit, _ in METRICS if unit)
+    header = (f"# Comparison on `{name}`\n\nControllers: {', '.join(kinds)}. Uncertainty levels: "
+              f"{', '.join(f'{u:g}' for u in levels)}. Units: {units}.\n\n")
+    if unused:
+        header += ("Given in the scenario but read by none of these controllers (ignored): "
+                   + ", ".join(f"`{k}`" for k in unused) + ".\n\n")
+    atomic_write_text(out / "comparison.csv", comparison_csv(rows))
+    atomic_write_text(out / "comparison.md", header + markdown)
+    files += ["comparison.csv", "comparison.md"]
+    first = next(iter(scenarios.values()))
+    result = {"rows": rows, "verdicts": verdicts(rows), "markdown": markdown,
+              "unused_parameters": unused, "files": files, "config_sha256": digest,
+              "provenance": provenance(first)}
+    atomic_write_json(done, {k: v for k, v in result.items() if k != "markdown"})
+    result["out"] = str(out)
+    return result

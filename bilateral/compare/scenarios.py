@@ -1,0 +1,195 @@
+"""The scenarios of a comparison: one per controller kind and mass uncertainty level.
+
+:func:`plan_comparison` reads the scenario once, checks the controller names, the levels and
+every controller table given, and builds the validated scenario of each run with
+:func:`with_controller`.
+"""
+
+from __future__ import annotations
+
+import copy
+import math
+from typing import NamedTuple
+
+from ..errors import ScenarioError
+from ..scenario import Scenario, _read_source, _set_dotted, parse_overrides, validate_scenario
+from .kinds import controller_kinds, controller_tables, table_owner, tables_read_by
+
+DEFAULT_UNCERTAINTIES = (0.0, 0.15, 0.3)
+
+
+def parse_controllers(value) -> tuple[str, ...]:
+    """``"proposed,model-based"`` (or a list) as a tuple of known controller kinds.
+
+    Raises
+    ------
+    ScenarioError
+        An unknown or repeated name, or an empty list; the message lists the valid names.
+    """
+    kinds = controller_kinds()
+    names = [v.strip() for v in value.split(",")] if isinstance(value, str) else list(value)
+    names = [n for n in names if n]
+    if not names:
+        raise ScenarioError(f"--controllers: expected a comma-separated list of "
+                            f"{', '.join(kinds)}, got nothing")
+    for n in names:
+        if n not in kinds:
+            raise ScenarioError(f"--controllers: unknown controller {n!r}; expected one of "
+                                f"{', '.join(kinds)}")
+    if len(set(names)) != len(names):
+        raise ScenarioError(f"--controllers: expected each controller once, got {names}")
+    return tuple(names)
+
+
+def parse_uncertainties(value) -> tuple[float, ...]:
+    """``"0,0.15,0.3"`` (or a list of numbers) as a tuple of mass errors, each finite and > -1.
+
+    Raises
+    ------
+    ScenarioError
+        A value that is not a number, not finite, <= -1, repeated, or an empty list.
+    """
+    items = [v.strip() for v in value.split(",")] if isinstance(value, str) else list(value)
+    out = []
+    for item in items:
+        if isinstance(item, str) and not item:
+            continue
+        try:
+            u = float(item)
+        except (TypeError, ValueError):
+            raise ScenarioError(f"--uncertainty: expected numbers such as 0,0.15,0.3, got "
+                                f"{item!r}") from None
+        if not math.isfinite(u) or u <= -1.0:
+            raise ScenarioError(f"--uncertainty: expected finite values > -1 (true masses = "
+                                f"nominal (1 + u)), got {u}")
+        out.append(u)
+    if not out:
+        raise ScenarioError("--uncertainty: expected at least one value, got nothing")
+    if len(set(out)) != len(out):
+        raise ScenarioError(f"--uncertainty: expected each level once, got {out}")
+    return tuple(out)
+
+
+def source_data(source, overrides=None) -> dict:
+    """The raw data of ``source`` (a scenario, its data, a built-in name or a TOML file), with
+    ``overrides`` applied; not validated."""
+    if isinstance(source, Scenario):
+        data = source.resolved()
+    elif isinstance(source, dict):
+        data = copy.deepcopy(source)
+    else:
+        data, _ = _read_source(source)
+    for key, value in parse_overrides(overrides).items():
+        _set_dotted(data, key, value)
+    return data
+
+
+def _strip_for(data: dict, kind: str) -> dict:
+    """A copy of ``data`` with ``controllers.kind = kind`` and only the tables it reads."""
+    out = copy.deepcopy(data)
+    ctrl = out.setdefault("controllers", {})
+    if not isinstance(ctrl, dict):
+        raise ScenarioError("controllers: expected a table")
+    ctrl["kind"] = kind
+    reads = tables_read_by(kind)
+    for table in controller_tables():
+        if table not in ctrl:
+            continue
+        if table not in reads:
+            del ctrl[table]
+        elif reads[table] is not None and isinstance(ctrl[table], dict):
+            ctrl[table] = {k: v for k, v in ctrl[table].items() if k in reads[table]}
+    return out
+
+
+def check_tables(data: dict, kinds) -> list[str]:
+    """Validate every controller table given (unknown keys and bad values are errors even for a
+    controller not compared); return the dotted keys no compared controller reads."""
+    ctrl = data.get("controllers") or {}
+    if not isinstance(ctrl, dict):
+        return []
+    unused = []
+    for table in controller_tables():
+        if table not in ctrl:
+            continue
+        given = ctrl[table]
+        validate_scenario({"controllers": {"kind": table_owner(table),
+                                           table: copy.deepcopy(given)}})
+        for key in given:
+            if not any(table in tables_read_by(k) and (
+                    tables_read_by(k)[table] is None
+                    or key in tables_read_by(k)[table]) for k in kinds):
+                unused.append(f"controllers.{table}.{key}")
+    return unused
+
+
+def with_controller(source, kind: str, uncertainty: float | None = None,
+                    overrides=None) -> Scenario:
+    """The scenario ``source`` run by controller ``kind``, optionally at a mass uncertainty.
+
+    The controller tables that ``kind`` does not read are dropped (``kind = "model-based"``
+    keeps the impedance targets ``M_d, B_d, K_d`` of ``[controllers.master]`` and
+    ``[controllers.slave]``); with ``uncertainty = u`` both true plants get
+    ``mass_error = u``.
+
+    Parameters
+    ----------
+    source : Scenario, dict, str or Path
+        A scenario, its data, a built-in name or a TOML file.
+    kind : str
+        One of :func:`bilateral.compare.controller_kinds`.
+    uncertainty : float, optional
+        Mass error ``u`` of both true plants [-] (true masses = nominal * (1 + u)).
+    overrides : dict or list of str, optional
+        Dotted keys applied before the controller is selected.
+
+    Raises
+    ------
+    ScenarioError
+        Unknown kind, an invalid scenario, or ``true_masses`` set together with an uncertainty.
+    """
+    parse_controllers([kind])
+    data = _strip_for(source_data(source, overrides), kind)
+    if uncertainty is not None:
+        for side in ("master", "slave"):
+            arm = data.get(side) or {}
+            if isinstance(arm, dict) and arm.get("true_masses") is not None:
+                raise ScenarioError(f"{side}.true_masses: is set, and overrides the uncertainty "
+                                    f"level (mass_error); expected one of the two")
+            _set_dotted(data, f"{side}.mass_error", float(uncertainty))
+    return validate_scenario(data)
+
+
+class ComparisonPlan(NamedTuple):
+    """What a comparison runs, checked and built before anything is simulated."""
+
+    kinds: tuple
+    """Controller kinds, in the order given."""
+    levels: tuple
+    """Mass uncertainty levels ``u`` [-], in the order given."""
+    data: dict
+    """The scenario's raw data, overrides applied."""
+    unused: list
+    """Dotted keys of controller tables that none of ``kinds`` reads."""
+    scenarios: dict
+    """``(kind, u) -> Scenario``, levels outermost."""
+
+
+def plan_comparison(source, controllers=None, uncertainties=DEFAULT_UNCERTAINTIES,
+                    overrides=None) -> ComparisonPlan:
+    """Check the inputs of a comparison and build the scenario of every run.
+
+    Parameters are those of :func:`bilateral.compare.compare`; ``controllers=None`` is every
+    kind.
+
+    Raises
+    ------
+    ScenarioError
+        Bad controller names, uncertainty levels, controller tables or scenario.
+    """
+    kinds = parse_controllers(controller_kinds() if controllers is None else controllers)
+    levels = parse_uncertainties(uncertainties)
+    data = source_data(source, overrides)
+    unused = check_tables(data, kinds)
+    scenarios = {(k, u): with_controller(data, k, u) for u in levels for k in kinds}
+    return ComparisonPlan(kinds, levels, data, unused, scenarios)

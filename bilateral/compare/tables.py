@@ -80,7 +80,8 @@ def comparison_markdown(rows) -> str:
                  "(proposed and model-based share that target; — for the others).")
     v = verdicts(rows)
     if v:
-        lines += ["", "Proposed against the model-based stand-in (DESIGN point 8):", ""]
+        lines += ["", "Proposed against the model-based stand-in (what it is and why: "
+                  "docs/baselines.md, \"Model-based nonlinear impedance\"):", ""]
         lines += [f"- {x['text']}" for x in v]
     best = []
     for u in sorted({r["uncertainty"] for r in rows}):

@@ -1,4 +1,5 @@
-"""The model-based stand-in for the paper's [11]/[12] (DESIGN point 8).
+"""The model-based stand-in for the paper's [11]/[12] (docs/paper-notes.md, "Reference [12] and
+the model-based stand-in").
 
 It is defined as the proposed pair with the adaptation off and no sliding term: the tests check
 that identity on the compiled loop, and that with exact models it realises both target

@@ -13,8 +13,8 @@ def register(sub) -> None:
     p.add_argument("--controllers", default=kinds, metavar="LIST",
                    help=f"comma-separated controller kinds (default: all: {kinds})")
     p.add_argument("--uncertainty", default="0,0.15,0.3", metavar="LIST",
-                   help="comma-separated mass uncertainty levels u; both true plants get masses "
-                        "nominal*(1+u) (default: 0,0.15,0.3)")
+                   help="comma-separated mass uncertainty levels u, each -0.9 < u <= 2 (0.3 for "
+                        "30 %%); both true plants get masses nominal*(1+u) (default: 0,0.15,0.3)")
     p.add_argument("--out", default=None,
                    help="results folder (default: results/compare-<scenario name>)")
     p.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",

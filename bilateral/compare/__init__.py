@@ -38,7 +38,9 @@ from .outputs import compare
 from .run import run_comparison, run_scenarios
 from .scenarios import (
     DEFAULT_UNCERTAINTIES,
+    UNCERTAINTY_RANGE,
     ComparisonPlan,
+    check_uncertainty,
     parse_controllers,
     parse_uncertainties,
     plan_comparison,
@@ -49,7 +51,9 @@ from .tables import comparison_csv, comparison_markdown, verdicts
 __all__ = [
     "DEFAULT_UNCERTAINTIES",
     "METRICS",
+    "UNCERTAINTY_RANGE",
     "ComparisonPlan",
+    "check_uncertainty",
     "compare",
     "comparison_csv",
     "comparison_markdown",

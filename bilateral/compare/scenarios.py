@@ -8,7 +8,6 @@ every controller table given, and builds the validated scenario of each run with
 from __future__ import annotations
 
 import copy
-import math
 from typing import NamedTuple
 
 from ..errors import ScenarioError
@@ -41,13 +40,36 @@ def parse_controllers(value) -> tuple[str, ...]:
     return tuple(names)
 
 
-def parse_uncertainties(value) -> tuple[float, ...]:
-    """``"0,0.15,0.3"`` (or a list of numbers) as a tuple of mass errors, each finite and > -1.
+UNCERTAINTY_RANGE = (-0.9, 2.0)
+"""Accepted levels ``-0.9 < u <= 2``: true masses above a tenth and up to three times the
+nominal ones. Wider than any model error worth the name, narrow enough to catch a percentage
+typed for a fraction (``50`` for ``0.5``); ``docs/baselines.md`` gives the measurements."""
+
+
+def check_uncertainty(u: float) -> float:
+    """``u`` if it lies in :data:`UNCERTAINTY_RANGE`.
 
     Raises
     ------
     ScenarioError
-        A value that is not a number, not finite, <= -1, repeated, or an empty list.
+        ``u`` outside ``-0.9 < u <= 2``, or not finite.
+    """
+    lo, hi = UNCERTAINTY_RANGE
+    if not lo < u <= hi:
+        raise ScenarioError(f"--uncertainty: expected levels {lo:g} < u <= {hi:g} (true masses "
+                            f"= nominal (1 + u); 30 % is 0.3), got {u:.15g}")
+    return u
+
+
+def parse_uncertainties(value) -> tuple[float, ...]:
+    """``"0,0.15,0.3"`` (or a list of numbers) as a tuple of mass errors, each in
+    :data:`UNCERTAINTY_RANGE`.
+
+    Raises
+    ------
+    ScenarioError
+        A value that is not a number, outside ``-0.9 < u <= 2`` (or not finite), repeated, or
+        an empty list.
     """
     items = [v.strip() for v in value.split(",")] if isinstance(value, str) else list(value)
     out = []
@@ -59,10 +81,7 @@ def parse_uncertainties(value) -> tuple[float, ...]:
         except (TypeError, ValueError):
             raise ScenarioError(f"--uncertainty: expected numbers such as 0,0.15,0.3, got "
                                 f"{item!r}") from None
-        if not math.isfinite(u) or u <= -1.0:
-            raise ScenarioError(f"--uncertainty: expected finite values > -1 (true masses = "
-                                f"nominal (1 + u)), got {u}")
-        out.append(u)
+        out.append(check_uncertainty(u))
     if not out:
         raise ScenarioError("--uncertainty: expected at least one value, got nothing")
     if len(set(out)) != len(out):
@@ -139,16 +158,20 @@ def with_controller(source, kind: str, uncertainty: float | None = None,
     kind : str
         One of :func:`bilateral.compare.controller_kinds`.
     uncertainty : float, optional
-        Mass error ``u`` of both true plants [-] (true masses = nominal * (1 + u)).
+        Mass error ``u`` of both true plants [-] (true masses = nominal * (1 + u)), in
+        :data:`UNCERTAINTY_RANGE`.
     overrides : dict or list of str, optional
         Dotted keys applied before the controller is selected.
 
     Raises
     ------
     ScenarioError
-        Unknown kind, an invalid scenario, or ``true_masses`` set together with an uncertainty.
+        Unknown kind, an invalid scenario, an uncertainty outside ``-0.9 < u <= 2``, or
+        ``true_masses`` set together with an uncertainty.
     """
     parse_controllers([kind])
+    if uncertainty is not None:
+        check_uncertainty(float(uncertainty))
     data = _strip_for(source_data(source, overrides), kind)
     if uncertainty is not None:
         for side in ("master", "slave"):

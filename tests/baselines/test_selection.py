@@ -120,9 +120,9 @@ def test_compare_inputs():
     with pytest.raises(ScenarioError, match="--uncertainty: expected numbers such as 0,0.15,0.3, "
                                             "got 'x'"):
         parse_uncertainties("0,x")
-    with pytest.raises(ScenarioError, match="--uncertainty: expected finite values > -1"):
+    with pytest.raises(ScenarioError, match="--uncertainty: expected levels -0.9 < u <= 2"):
         parse_uncertainties("-1")
-    with pytest.raises(ScenarioError, match="--uncertainty: expected finite values > -1"):
+    with pytest.raises(ScenarioError, match="--uncertainty: expected levels -0.9 < u <= 2"):
         parse_uncertainties("inf")
     with pytest.raises(ScenarioError, match="--uncertainty: expected at least one value"):
         parse_uncertainties("")

@@ -1,4 +1,4 @@
-"""Every exception that ``bilateral`` raises on purpose.
+"""Every exception that ``bilateral`` raises on purpose, and the warning it gives.
 
 Bad input raises a subclass of :class:`ValueError` or :class:`TypeError` whose message names the
 field, the value and what was expected, in one line. A simulation that fails numerically raises
@@ -46,3 +46,7 @@ class SimulationDiverged(BilateralError, RuntimeError):
         self.trace = trace
         self.time = time
         self.cause = cause
+
+
+class BilateralWarning(UserWarning):
+    """A setting that is legal but probably not what was meant; the message says what happens."""

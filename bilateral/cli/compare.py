@@ -1,7 +1,13 @@
 """``bilateral compare NAME_OR_FILE --controllers LIST [--uncertainty LIST] --out DIR``:
-several controller pairs on one scenario, at several mass uncertainties."""
+several controller pairs on one scenario, at several mass uncertainties.
+
+Warnings (levels that replace the scenario's own ``mass_error``) are printed as one line each on
+stderr, ``bilateral: warning: ...``."""
 
 from __future__ import annotations
+
+import sys
+import warnings
 
 
 def register(sub) -> None:
@@ -26,11 +32,19 @@ def register(sub) -> None:
     p.set_defaults(func=run)
 
 
+def _one_line(message, category, filename, lineno, file=None, line=None) -> None:
+    print(f"bilateral: warning: {message}", file=sys.stderr)
+
+
 def run(args) -> int:
     from ..compare import compare
+    from ..errors import BilateralWarning
 
-    result = compare(args.scenario, args.controllers, args.uncertainty, args.out,
-                     overrides=args.overrides, figures=not args.no_figures, force=args.force)
+    with warnings.catch_warnings():  # each warning as one line on stderr, as it happens
+        warnings.simplefilter("always", BilateralWarning)
+        warnings.showwarning = _one_line
+        result = compare(args.scenario, args.controllers, args.uncertainty, args.out,
+                         overrides=args.overrides, figures=not args.no_figures, force=args.force)
     print(result["markdown"], end="")
     out = result["out"]
     bad = [f"{r['controller']} at u = {r['uncertainty']:g}" for r in result["rows"]

@@ -44,6 +44,7 @@ from .scenarios import (
     parse_controllers,
     parse_uncertainties,
     plan_comparison,
+    replaced_mass_errors,
     with_controller,
 )
 from .tables import comparison_csv, comparison_markdown, verdicts
@@ -66,6 +67,7 @@ __all__ = [
     "plan_comparison",
     "plot_fig5",
     "plot_overlay",
+    "replaced_mass_errors",
     "run_comparison",
     "run_scenarios",
     "slave_target_response",

@@ -16,7 +16,7 @@ from ..results import atomic_write_json, atomic_write_text, save_figure
 from .figures import plot_overlay
 from .measure import METRICS
 from .run import run_scenarios
-from .scenarios import DEFAULT_UNCERTAINTIES, plan_comparison
+from .scenarios import DEFAULT_UNCERTAINTIES, plan_comparison, replaced_message
 from .tables import comparison_csv, comparison_markdown, verdicts
 
 
@@ -55,8 +55,14 @@ def compare(source, controllers=None, uncertainties=DEFAULT_UNCERTAINTIES, out=N
     Returns
     -------
     dict
-        ``rows``, ``verdicts``, ``markdown``, ``unused_parameters``, ``files`` (relative to
-        ``out``), ``config_sha256``, ``provenance`` and ``out``.
+        ``rows``, ``verdicts``, ``markdown``, ``unused_parameters``, ``replaced_mass_error``
+        (the scenario's own mass errors that the levels replace: dotted key -> value),
+        ``files`` (relative to ``out``), ``config_sha256``, ``provenance`` and ``out``.
+
+    Warns
+    -----
+    BilateralWarning
+        The levels replace a ``mass_error`` the scenario sets (other than 0), naming it.
 
     Raises
     ------
@@ -64,8 +70,9 @@ def compare(source, controllers=None, uncertainties=DEFAULT_UNCERTAINTIES, out=N
         Bad controller names, uncertainty levels or scenario; ``out`` holding another
         comparison without ``force``.
     """
-    kinds, levels, data, unused, scenarios = plan_comparison(source, controllers, uncertainties,
-                                                             overrides)
+    plan = plan_comparison(source, controllers, uncertainties, overrides, stacklevel=3)
+    kinds, levels, scenarios, data, unused = (plan.kinds, plan.levels, plan.scenarios,
+                                              plan.data, plan.unused)
     digest = _config_hash(scenarios, kinds, levels)
     out = Path(out if out is not None else f"results/compare-{data.get('name', 'custom')}")
     done = out / "comparison.json"
@@ -103,12 +110,15 @@ def compare(source, controllers=None, uncertainties=DEFAULT_UNCERTAINTIES, out=N
     if unused:
         header += ("Given in the scenario but read by none of these controllers (ignored): "
                    + ", ".join(f"`{k}`" for k in unused) + ".\n\n")
+    if plan.replaced:
+        header += f"{replaced_message(plan.replaced, levels)}.\n\n"
     atomic_write_text(out / "comparison.csv", comparison_csv(rows))
     atomic_write_text(out / "comparison.md", header + markdown)
     files += ["comparison.csv", "comparison.md"]
     first = next(iter(scenarios.values()))
     result = {"rows": rows, "verdicts": verdicts(rows), "markdown": markdown,
-              "unused_parameters": unused, "files": files, "config_sha256": digest,
+              "unused_parameters": unused, "replaced_mass_error": plan.replaced,
+              "files": files, "config_sha256": digest,
               "provenance": provenance(first)}
     atomic_write_json(done, {k: v for k, v in result.items() if k != "markdown"})
     result["out"] = str(out)

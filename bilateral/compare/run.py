@@ -26,7 +26,8 @@ def run_comparison(source, controllers=None, uncertainties=DEFAULT_UNCERTAINTIES
                    overrides=None) -> tuple[list[dict], dict]:
     """Simulate every controller at every uncertainty level; nothing is written.
 
-    Parameters are those of :func:`bilateral.compare.compare`.
+    Parameters are those of :func:`bilateral.compare.compare`, and so are the warning and the
+    errors.
 
     Returns
     -------
@@ -36,5 +37,5 @@ def run_comparison(source, controllers=None, uncertainties=DEFAULT_UNCERTAINTIES
     traces : dict
         ``(controller, uncertainty) -> Trace``.
     """
-    plan = plan_comparison(source, controllers, uncertainties, overrides)
+    plan = plan_comparison(source, controllers, uncertainties, overrides, stacklevel=3)
     return run_scenarios(plan.scenarios, plan.kinds, plan.levels)

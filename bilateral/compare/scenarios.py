@@ -8,9 +8,10 @@ every controller table given, and builds the validated scenario of each run with
 from __future__ import annotations
 
 import copy
+import warnings
 from typing import NamedTuple
 
-from ..errors import ScenarioError
+from ..errors import BilateralWarning, ScenarioError
 from ..scenario import Scenario, _read_source, _set_dotted, parse_overrides, validate_scenario
 from .kinds import controller_kinds, controller_tables, table_owner, tables_read_by
 
@@ -183,6 +184,44 @@ def with_controller(source, kind: str, uncertainty: float | None = None,
     return validate_scenario(data)
 
 
+def replaced_mass_errors(data: dict, levels) -> dict:
+    """The scenario's own ``master.mass_error`` and ``slave.mass_error`` that the uncertainty
+    levels replace, as given (a number or one per link).
+
+    A side is listed when its value is not 0 (0, the default, is an exact model) and the levels
+    are not that same value alone.
+    """
+    out = {}
+    for side in ("master", "slave"):
+        arm = data.get(side)
+        value = arm.get("mass_error", 0.0) if isinstance(arm, dict) else 0.0
+        many = isinstance(value, (list, tuple))
+        try:
+            numbers = [float(v) for v in (value if many else [value])]
+        except (TypeError, ValueError):
+            out[f"{side}.mass_error"] = str(value)
+            continue
+        if all(v == 0.0 for v in numbers):
+            continue
+        if len(levels) == 1 and all(v == levels[0] for v in numbers):
+            continue
+        out[f"{side}.mass_error"] = list(value) if many else value
+    return out
+
+
+def replaced_message(replaced: dict, levels) -> str:
+    """One line saying which of the scenario's mass errors the levels replace."""
+    def show(v):
+        if isinstance(v, list):
+            return "[" + ", ".join(f"{x:g}" if isinstance(x, (int, float)) else str(x)
+                                   for x in v) + "]"
+        return f"{v:g}" if isinstance(v, (int, float)) else str(v)
+
+    given = " and ".join(f"{k} = {show(v)}" for k, v in replaced.items())
+    return (f"--uncertainty {', '.join(f'{u:g}' for u in levels)} replaces the scenario's own "
+            f"{given}: at each level both true plants get mass_error = u")
+
+
 class ComparisonPlan(NamedTuple):
     """What a comparison runs, checked and built before anything is simulated."""
 
@@ -194,16 +233,23 @@ class ComparisonPlan(NamedTuple):
     """The scenario's raw data, overrides applied."""
     unused: list
     """Dotted keys of controller tables that none of ``kinds`` reads."""
+    replaced: dict
+    """The scenario's own mass errors that the levels replace (:func:`replaced_mass_errors`)."""
     scenarios: dict
     """``(kind, u) -> Scenario``, levels outermost."""
 
 
 def plan_comparison(source, controllers=None, uncertainties=DEFAULT_UNCERTAINTIES,
-                    overrides=None) -> ComparisonPlan:
+                    overrides=None, *, stacklevel: int = 2) -> ComparisonPlan:
     """Check the inputs of a comparison and build the scenario of every run.
 
     Parameters are those of :func:`bilateral.compare.compare`; ``controllers=None`` is every
-    kind.
+    kind. ``stacklevel`` is passed to :func:`warnings.warn` (2: the caller of this function).
+
+    Warns
+    -----
+    BilateralWarning
+        The levels replace a mass error the scenario sets (:func:`replaced_mass_errors`).
 
     Raises
     ------
@@ -215,4 +261,8 @@ def plan_comparison(source, controllers=None, uncertainties=DEFAULT_UNCERTAINTIE
     data = source_data(source, overrides)
     unused = check_tables(data, kinds)
     scenarios = {(k, u): with_controller(data, k, u) for u in levels for k in kinds}
-    return ComparisonPlan(kinds, levels, data, unused, scenarios)
+    replaced = replaced_mass_errors(data, levels)
+    if replaced:
+        warnings.warn(replaced_message(replaced, levels), BilateralWarning,
+                      stacklevel=stacklevel)
+    return ComparisonPlan(kinds, levels, data, unused, replaced, scenarios)

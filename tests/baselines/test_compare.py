@@ -8,6 +8,7 @@ import pytest
 
 from bilateral.cli.main import main
 from bilateral.compare import METRICS, fig5_comparison, run_comparison
+from bilateral.errors import BilateralWarning
 from bilateral.scenario import CONTROLLER_KINDS
 
 SHORT = ["--set", "simulation.duration=2"]
@@ -70,9 +71,10 @@ def test_cli_compare_rejects_unknown_parameter_of_any_table(tmp_path, capsys):
 def test_parameters_of_compared_baselines_are_accepted(tmp_path):
     from bilateral.compare import compare
 
-    res = compare("paper-fig5", "proposed,four-channel", "0", tmp_path, figures=False,
-                  overrides={"simulation.duration": 1.0, "controllers.four_channel.c5": -1.0,
-                             "controllers.position_force.k_f": 0.5})
+    with pytest.warns(BilateralWarning, match="replaces the scenario's own master.mass_error"):
+        res = compare("paper-fig5", "proposed,four-channel", "0", tmp_path, figures=False,
+                      overrides={"simulation.duration": 1.0, "controllers.four_channel.c5": -1.0,
+                                 "controllers.position_force.k_f": 0.5})
     assert res["unused_parameters"] == ["controllers.position_force.k_f"]
     toml = (tmp_path / "scenarios" / "four-channel_u0.00.toml").read_text(encoding="utf-8")
     assert "c5 = -1.0" in toml and "[controllers.master]" not in toml
@@ -80,7 +82,8 @@ def test_parameters_of_compared_baselines_are_accepted(tmp_path):
 
 @pytest.fixture(scope="module")
 def fig5_rows():
-    rows, _ = run_comparison("paper-fig5", ("proposed", "model-based"), (0.0, 0.3))
+    with pytest.warns(BilateralWarning, match="replaces the scenario's own master.mass_error"):
+        rows, _ = run_comparison("paper-fig5", ("proposed", "model-based"), (0.0, 0.3))
     return {(r["controller"], r["uncertainty"]): r for r in rows}
 
 

@@ -1,6 +1,8 @@
 """``bilateral compare``: what it tells the user and what it leaves in its folder."""
 
+import json
 import re
+import warnings
 from pathlib import Path
 
 import pytest
@@ -9,11 +11,13 @@ from bilateral.cli.main import main
 from bilateral.compare import (
     UNCERTAINTY_RANGE,
     check_uncertainty,
+    compare,
     comparison_markdown,
     parse_uncertainties,
+    run_comparison,
     with_controller,
 )
-from bilateral.errors import ScenarioError
+from bilateral.errors import BilateralWarning, ScenarioError
 
 REPO = Path(__file__).resolve().parents[2]
 
@@ -68,3 +72,51 @@ def test_cli_rejects_a_percentage_typed_as_uncertainty(tmp_path, capsys):
     assert err == ("bilateral: error: --uncertainty: expected levels -0.9 < u <= 2 (true masses "
                    "= nominal (1 + u); 30 % is 0.3), got 50\n")
     assert not out.exists()
+
+
+TINY = {"simulation.duration": 0.05}
+REPLACED = ("--uncertainty 0, 0.3 replaces the scenario's own master.mass_error = 0.3 and "
+            "slave.mass_error = 0.3: at each level both true plants get mass_error = u")
+
+
+def test_compare_warns_when_levels_replace_the_scenarios_mass_error(tmp_path):
+    with pytest.warns(BilateralWarning, match=f"^{re.escape(REPLACED)}$") as record:
+        res = compare("paper-fig5", "proposed", "0,0.3", tmp_path, figures=False,
+                      overrides=TINY)
+    assert len(record) == 1
+    assert record[0].filename == __file__  # stacklevel: the caller's line
+    assert res["replaced_mass_error"] == {"master.mass_error": 0.3, "slave.mass_error": 0.3}
+    done = json.loads((tmp_path / "comparison.json").read_text(encoding="utf-8"))
+    assert done["replaced_mass_error"] == {"master.mass_error": 0.3, "slave.mass_error": 0.3}
+    assert f"{REPLACED}.\n" in (tmp_path / "comparison.md").read_text(encoding="utf-8")
+
+
+def test_run_comparison_warns_too_and_names_per_link_values():
+    with pytest.warns(BilateralWarning, match=r"master\.mass_error = \[0\.3, 0, 0\.1\] and "
+                                              r"slave\.mass_error = 0\.3:") as record:
+        run_comparison("paper-fig5", "proposed", "0",
+                       overrides={**TINY, "master.mass_error": [0.3, 0.0, 0.1]})
+    assert record[0].filename == __file__
+
+
+@pytest.mark.parametrize("overrides, levels", [
+    ({"master.mass_error": 0.0, "slave.mass_error": 0.0}, "0,0.3"),  # an exact model
+    ({}, "0.3"),  # the scenario's own level alone: nothing is replaced
+])
+def test_no_warning_when_nothing_of_the_scenario_is_replaced(tmp_path, overrides, levels):
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", BilateralWarning)
+        res = compare("paper-fig5", "proposed", levels, tmp_path, figures=False,
+                      overrides={**TINY, **overrides})
+    assert res["replaced_mass_error"] == {}
+    done = json.loads((tmp_path / "comparison.json").read_text(encoding="utf-8"))
+    assert done["replaced_mass_error"] == {}
+    assert "replaces" not in (tmp_path / "comparison.md").read_text(encoding="utf-8")
+
+
+def test_cli_prints_the_replacement_as_one_warning_line(tmp_path, capsys):
+    rc = main(["compare", "paper-fig5", "--controllers", "proposed", "--uncertainty", "0,0.3",
+               "--out", str(tmp_path), "--no-figures", "--set", "simulation.duration=0.05"])
+    assert rc == 0
+    err = capsys.readouterr().err
+    assert err == f"bilateral: warning: {REPLACED}\n"

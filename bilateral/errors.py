@@ -12,6 +12,10 @@ class BilateralError(Exception):
     """Base of every exception raised on purpose by ``bilateral``."""
 
 
+class BilateralWarning(UserWarning):
+    """A setting that is legal but probably not what was meant; the message says what happens."""
+
+
 class ParameterError(BilateralError, ValueError):
     """A parameter has a wrong value, shape or is not finite."""
 
@@ -46,7 +50,3 @@ class SimulationDiverged(BilateralError, RuntimeError):
         self.trace = trace
         self.time = time
         self.cause = cause
-
-
-class BilateralWarning(UserWarning):
-    """A setting that is legal but probably not what was meant; the message says what happens."""

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+import re
 from pathlib import Path
 
 from ..errors import ScenarioError
@@ -24,6 +25,24 @@ def _level_tag(u: float) -> str:
     return f"u{u:.2f}".replace("-", "m")
 
 
+_OWN_NAMES = re.compile(r"comparison\.(?:csv|md)|(?:tracking|force)_error_um?\d+\.\d\d\.png"
+                        r"|scenarios/[^/]+_um?\d+\.\d\d\.toml")
+"""Every name (relative to the folder) that :func:`compare` gives a file, but
+``comparison.json``."""
+
+
+def _clear_outputs(out: Path, listed) -> list[str]:
+    """Remove every file an earlier comparison left in ``out``: those its ``comparison.json``
+    listed (``listed``), and any named as :func:`compare` names its files (so that the figures
+    of an interrupted comparison go too). Returns the names removed."""
+    present = {p.relative_to(out).as_posix() for p in (*out.glob("*"), *out.glob("scenarios/*"))
+               if p.is_file()}
+    stale = sorted(n for n in present if _OWN_NAMES.fullmatch(n) or n in listed)
+    for name in stale:
+        (out / name).unlink()
+    return stale
+
+
 def _config_hash(scenarios: dict, kinds, levels) -> str:
     text = json.dumps({"runs": {f"{k}@{u!r}": s.sha256() for (k, u), s in scenarios.items()},
                        "kinds": list(kinds), "levels": list(levels)}, sort_keys=True)
@@ -34,6 +53,11 @@ def compare(source, controllers=None, uncertainties=DEFAULT_UNCERTAINTIES, out=N
             overrides=None, figures: bool = True, force: bool = False) -> dict:
     """Run :func:`bilateral.compare.run_comparison` and write its results into ``out`` (see
     :mod:`bilateral.compare`).
+
+    Before the runs, every file an earlier comparison wrote into ``out`` is removed,
+    ``comparison.json`` first (as ``bilateral run`` clears its folder): the figures of an
+    earlier comparison never stay beside a run with ``figures=False``, nor its tables and
+    scenarios beside one with other controllers or levels. Other files are left alone.
 
     Parameters
     ----------
@@ -76,15 +100,19 @@ def compare(source, controllers=None, uncertainties=DEFAULT_UNCERTAINTIES, out=N
     digest = _config_hash(scenarios, kinds, levels)
     out = Path(out if out is not None else f"results/compare-{data.get('name', 'custom')}")
     done = out / "comparison.json"
+    listed = set()
     if done.exists():
         from ..results import _read_json_dict
 
-        old = (_read_json_dict(done) or {}).get("config_sha256")
-        if old != digest and not force:
+        old = _read_json_dict(done) or {}
+        if old.get("config_sha256") != digest and not force:
             raise ScenarioError(f"--out {str(out)!r}: holds another comparison; expected an "
                                 "empty folder, the same comparison, or --force")
+        if isinstance(old.get("files"), list):
+            listed = {n for n in old["files"] if isinstance(n, str)}
         done.unlink()  # until the new comparison completes, the folder holds no complete one
     out.mkdir(parents=True, exist_ok=True)
+    _clear_outputs(out, listed)  # no figure or table of an earlier comparison beside this one
 
     rows, traces = run_scenarios(scenarios, kinds, levels)
     files = []

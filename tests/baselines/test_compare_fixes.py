@@ -120,3 +120,49 @@ def test_cli_prints_the_replacement_as_one_warning_line(tmp_path, capsys):
     assert rc == 0
     err = capsys.readouterr().err
     assert err == f"bilateral: warning: {REPLACED}\n"
+
+
+def _files(out):
+    return sorted(p.relative_to(out).as_posix() for p in out.rglob("*") if p.is_file())
+
+
+def test_no_figures_leaves_no_figure_of_an_earlier_comparison(tmp_path, capsys):
+    out = tmp_path / "cmp"
+    args = ["compare", "paper-fig5", "--controllers", "proposed,model-based", "--uncertainty",
+            "0,0.3", "--out", str(out), "--set", "simulation.duration=0.05"]
+    assert main(args) == 0
+    assert "tracking_error_u0.30.png" in _files(out)
+    (out / "notes.txt").write_text("mine")  # not compare's: stays
+    assert main(args + ["--no-figures"]) == 0
+    capsys.readouterr()
+    assert _files(out) == ["comparison.csv", "comparison.json", "comparison.md", "notes.txt",
+                           "scenarios/model-based_u0.00.toml", "scenarios/model-based_u0.30.toml",
+                           "scenarios/proposed_u0.00.toml", "scenarios/proposed_u0.30.toml"]
+    done = json.loads((out / "comparison.json").read_text(encoding="utf-8"))
+    assert not [f for f in done["files"] if f.endswith(".png")]
+
+
+def test_another_comparison_replaces_every_file_of_the_earlier_one(tmp_path):
+    compare("paper-fig5", "proposed,model-based", "0.3", tmp_path, overrides=TINY)
+    # an earlier version's file, listed in comparison.json under a name compare no longer uses
+    done = json.loads((tmp_path / "comparison.json").read_text(encoding="utf-8"))
+    done["files"].append("legacy_overlay.png")
+    (tmp_path / "comparison.json").write_text(json.dumps(done), encoding="utf-8")
+    (tmp_path / "legacy_overlay.png").write_bytes(b"old")
+    res = compare("paper-fig5", "four-channel", "0.3", tmp_path, figures=False, force=True,
+                  overrides=TINY)
+    assert _files(tmp_path) == sorted(res["files"] + ["comparison.json"])
+    assert _files(tmp_path) == ["comparison.csv", "comparison.json", "comparison.md",
+                                "scenarios/four-channel_u0.30.toml"]
+
+
+def test_figures_of_an_interrupted_comparison_are_removed(tmp_path):
+    # an interrupted comparison leaves no comparison.json, only some of its files
+    (tmp_path / "scenarios").mkdir()
+    for name in ("force_error_um0.50.png", "scenarios/proposed_u1.00.toml", "comparison.md"):
+        (tmp_path / name).write_bytes(b"old")
+    (tmp_path / "force_error_summary.png").write_bytes(b"mine")  # not a name compare gives
+    compare("paper-fig5", "proposed", "0.3", tmp_path, figures=False, overrides=TINY)
+    assert _files(tmp_path) == ["comparison.csv", "comparison.json", "comparison.md",
+                                "force_error_summary.png", "scenarios/proposed_u0.30.toml"]
+    assert (tmp_path / "comparison.md").read_bytes() != b"old"

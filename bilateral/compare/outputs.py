@@ -25,6 +25,17 @@ def _level_tag(u: float) -> str:
     return f"u{u:.2f}".replace("-", "m")
 
 
+def _check_tags(levels) -> None:
+    """Two levels whose file names would be the same (they agree to two decimals) are an error."""
+    seen = {}
+    for u in levels:
+        other = seen.setdefault(_level_tag(u), u)
+        if other != u:
+            raise ScenarioError(f"--uncertainty: levels {other:.15g} and {u:.15g} would share the "
+                                f"files *_{_level_tag(u)}; expected levels that differ in the "
+                                f"first two decimals")
+
+
 _OWN_NAMES = re.compile(r"comparison\.(?:csv|md)|(?:tracking|force)_error_um?\d+\.\d\d\.png"
                         r"|scenarios/[^/]+_um?\d+\.\d\d\.toml")
 """Every name (relative to the folder) that :func:`compare` gives a file, but
@@ -91,12 +102,14 @@ def compare(source, controllers=None, uncertainties=DEFAULT_UNCERTAINTIES, out=N
     Raises
     ------
     ScenarioError
-        Bad controller names, uncertainty levels or scenario; ``out`` holding another
-        comparison without ``force``.
+        Bad controller names, uncertainty levels (or two that agree to two decimals, which
+        would share their files) or scenario; ``out`` holding another comparison without
+        ``force``.
     """
     plan = plan_comparison(source, controllers, uncertainties, overrides, stacklevel=3)
     kinds, levels, scenarios, data, unused = (plan.kinds, plan.levels, plan.scenarios,
                                               plan.data, plan.unused)
+    _check_tags(levels)
     digest = _config_hash(scenarios, kinds, levels)
     out = Path(out if out is not None else f"results/compare-{data.get('name', 'custom')}")
     done = out / "comparison.json"

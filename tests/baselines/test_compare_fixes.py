@@ -166,3 +166,12 @@ def test_figures_of_an_interrupted_comparison_are_removed(tmp_path):
     assert _files(tmp_path) == ["comparison.csv", "comparison.json", "comparison.md",
                                 "force_error_summary.png", "scenarios/proposed_u0.30.toml"]
     assert (tmp_path / "comparison.md").read_bytes() != b"old"
+
+
+def test_levels_that_would_share_their_files_are_refused(tmp_path):
+    with pytest.raises(ScenarioError, match=r"^--uncertainty: levels 0\.101 and 0\.104 would "
+                                            r"share the files \*_u0\.10; expected levels that "
+                                            r"differ in the first two decimals$"):
+        compare("paper-fig5", "proposed", "0.101,0.3,0.104", tmp_path / "x",
+                overrides={**TINY, "master.mass_error": 0.0, "slave.mass_error": 0.0})
+    assert not (tmp_path / "x").exists()

@@ -10,8 +10,13 @@ uncertainty level ``u`` (both true plants ``nominal masses * (1 + u)``), and wri
   ``||f_h - f_e||`` over time, one figure per uncertainty level (the paper's Fig. 5
   arrangement);
 - ``scenarios/<controller>_u<u>.toml``: the resolved scenario of every run;
-- ``comparison.json``: everything above plus provenance, written last (a folder whose
+- ``comparison.json``: everything above plus provenance and the scenario's own mass errors
+  that the levels replaced (``replaced_mass_error``), written last (a folder whose
   ``comparison.json`` exists holds a complete comparison).
+
+Levels lie in :data:`UNCERTAINTY_RANGE`; a level that replaces a ``mass_error`` the scenario
+sets is a :class:`bilateral.errors.BilateralWarning`. Before writing, :func:`compare` removes
+the files of an earlier comparison in the same folder.
 
 :func:`fig5_comparison` is the paper's Fig. 5: ``paper-fig5`` with the proposed pair against
 the model-based stand-in for its references [11]/[12], at the scenario's own uncertainty.

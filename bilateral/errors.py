@@ -1,4 +1,4 @@
-"""Every exception that ``bilateral`` raises on purpose.
+"""Every exception that ``bilateral`` raises on purpose, and the warning it gives.
 
 Bad input raises a subclass of :class:`ValueError` or :class:`TypeError` whose message names the
 field, the value and what was expected, in one line. A simulation that fails numerically raises
@@ -10,6 +10,10 @@ from __future__ import annotations
 
 class BilateralError(Exception):
     """Base of every exception raised on purpose by ``bilateral``."""
+
+
+class BilateralWarning(UserWarning):
+    """A setting that is legal but probably not what was meant; the message says what happens."""
 
 
 class ParameterError(BilateralError, ValueError):

@@ -1,20 +1,26 @@
 """``bilateral compare NAME_OR_FILE --controllers LIST [--uncertainty LIST] --out DIR``:
-several controller pairs on one scenario, at several mass uncertainties."""
+several controller pairs on one scenario, at several mass uncertainties.
+
+Warnings (levels that replace the scenario's own ``mass_error``) are printed as one line each on
+stderr, ``bilateral: warning: ...``."""
 
 from __future__ import annotations
 
+import sys
+import warnings
+
 
 def register(sub) -> None:
-    from ..scenario import controller_kinds
+    from ..compare import controller_kinds
 
+    kinds = ",".join(controller_kinds())
     p = sub.add_parser("compare", help="run several controllers on one scenario and compare them")
     p.add_argument("scenario", help="built-in name (see `bilateral list`) or a .toml file")
-    p.add_argument("--controllers", default=",".join(controller_kinds()), metavar="LIST",
-                   help=f"comma-separated controller kinds (default: all: "
-                        f"{','.join(controller_kinds())})")
+    p.add_argument("--controllers", default=kinds, metavar="LIST",
+                   help=f"comma-separated controller kinds (default: all: {kinds})")
     p.add_argument("--uncertainty", default="0,0.15,0.3", metavar="LIST",
-                   help="comma-separated mass uncertainty levels u; both true plants get masses "
-                        "nominal*(1+u) (default: 0,0.15,0.3)")
+                   help="comma-separated mass uncertainty levels u, each -0.9 < u <= 2 (0.3 for "
+                        "30 %%); both true plants get masses nominal*(1+u) (default: 0,0.15,0.3)")
     p.add_argument("--out", default=None,
                    help="results folder (default: results/compare-<scenario name>)")
     p.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
@@ -26,11 +32,19 @@ def register(sub) -> None:
     p.set_defaults(func=run)
 
 
+def _one_line(message, category, filename, lineno, file=None, line=None) -> None:
+    print(f"bilateral: warning: {message}", file=sys.stderr)
+
+
 def run(args) -> int:
     from ..compare import compare
+    from ..errors import BilateralWarning
 
-    result = compare(args.scenario, args.controllers, args.uncertainty, args.out,
-                     overrides=args.overrides, figures=not args.no_figures, force=args.force)
+    with warnings.catch_warnings():  # each warning as one line on stderr, as it happens
+        warnings.simplefilter("always", BilateralWarning)
+        warnings.showwarning = _one_line
+        result = compare(args.scenario, args.controllers, args.uncertainty, args.out,
+                         overrides=args.overrides, figures=not args.no_figures, force=args.force)
     print(result["markdown"], end="")
     out = result["out"]
     bad = [f"{r['controller']} at u = {r['uncertainty']:g}" for r in result["rows"]

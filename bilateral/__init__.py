@@ -17,6 +17,7 @@ except PackageNotFoundError:  # pragma: no cover - running from a source tree
 
 from .errors import (  # noqa: E402
     BilateralError,
+    MissingDependencyError,
     ParameterError,
     ParameterTypeError,
     ScenarioError,
@@ -24,15 +25,19 @@ from .errors import (  # noqa: E402
     SingularConfigurationError,
 )
 from .metrics import compute_metrics  # noqa: E402
+from .metrics_result import Metrics  # noqa: E402
 from .robots import Planar3R  # noqa: E402
 from .scenario import Scenario, builtin_names, load_scenario  # noqa: E402
 from .simulate import simulate  # noqa: E402
 from .batch import simulate_batch  # noqa: E402
 from .trace import Trace, read_trace_csv  # noqa: E402
+from .trace_io import read_trace, write_trace  # noqa: E402
 
 __all__ = [
     "__version__",
     "BilateralError",
+    "Metrics",
+    "MissingDependencyError",
     "ParameterError",
     "ParameterTypeError",
     "Planar3R",
@@ -44,7 +49,9 @@ __all__ = [
     "builtin_names",
     "compute_metrics",
     "load_scenario",
+    "read_trace",
     "read_trace_csv",
     "simulate",
     "simulate_batch",
+    "write_trace",
 ]

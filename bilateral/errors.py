@@ -46,3 +46,7 @@ class SimulationDiverged(BilateralError, RuntimeError):
         self.trace = trace
         self.time = time
         self.cause = cause
+
+
+class MissingDependencyError(BilateralError, ImportError):
+    """An optional library that a function needs is not installed; the message says which."""

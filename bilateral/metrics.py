@@ -9,6 +9,7 @@ import platform
 
 import numpy as np
 
+from .metrics_result import Metrics
 from .trace import Trace
 
 
@@ -68,8 +69,16 @@ def _log_every(trace: Trace) -> int:
     return scenario.simulation.log_every if scenario is not None else 1
 
 
-def compute_metrics(trace: Trace) -> dict:
-    """Every metric of ``metrics.json`` except the provenance (see ``docs/formats.md``)."""
+def compute_metrics(trace: Trace) -> Metrics:
+    """Every metric of ``metrics.json`` except ``files`` and ``provenance``.
+
+    Returns
+    -------
+    Metrics
+        A read-only mapping (keys in ``docs/formats.md``): vector entries are float64 arrays
+        shape (3,) [units per axis], scalars floats (``None`` where undefined);
+        ``.to_json_dict()`` is the JSON form.
+    """
     e = trace["xs"] - trace["xm"]
     ev = trace["vs"] - trace["vm"]
     ef = trace["fh"] - trace["fe"]
@@ -101,7 +110,7 @@ def compute_metrics(trace: Trace) -> dict:
             out[key] = None
         if isinstance(value, list):
             out[key] = [None if not np.isfinite(v) else v for v in value]
-    return out
+    return Metrics(out)
 
 
 def provenance(scenario) -> dict:

@@ -66,7 +66,7 @@ def reproduce(out, force: bool = False) -> dict:
         scenario = load_scenario(name)
         trace = simulate(scenario)
         traces[name] = trace
-        metrics = write_run(out / name, trace, figures=True, force=force)
+        metrics = write_run(out / name, trace, figures=True, force=force).to_json_dict()
         fig, _ = PLOTTERS[kind](trace, title=caption)
         save_figure(fig, out / fig_name)
         bounded, words = _bounded_verdict(trace)

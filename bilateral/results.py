@@ -60,8 +60,9 @@ def save_figure(fig, path, **kwargs) -> Path:
     return atomic_write_bytes(path, buf.getvalue())
 
 
-RUN_FILES = ("metrics.json", "trace.csv", "scenario.toml", "position.png", "error.png",
-             "velocity.png", "force.png")
+RUN_FILES = ("metrics.json", "trace.csv", "trace.parquet", "trace.npz", "trace.mat",
+             "scenario.toml", "position.png", "error.png", "velocity.png", "force.png", "xy.png",
+             "theta.png", "sliding.png", "storage.png")
 """Every file ``bilateral run`` may write; ``metrics.json`` first, since it marks completion."""
 
 

@@ -1,4 +1,4 @@
-"""What ``bilateral run`` writes: ``trace.csv``, ``scenario.toml``, figures, ``metrics.json``."""
+"""What ``bilateral run`` writes: the trace files, ``scenario.toml``, figures, ``metrics.json``."""
 
 from __future__ import annotations
 
@@ -9,6 +9,7 @@ import numpy as np
 from .metrics import compute_metrics, provenance
 from .results import atomic_write_json, atomic_write_text, prepare_out_dir, save_figure
 from .trace import Trace
+from .trace_io import DEFAULT_FORMATS, parse_formats, trace_file_name, write_trace
 
 
 def extra_columns(trace: Trace) -> dict:
@@ -31,23 +32,45 @@ def trace_with_extras(trace: Trace) -> Trace:
                  trace.scenario, trace.wall_time_s, cols)
 
 
-def write_run(out, trace: Trace, *, figures: bool = True, force: bool = False) -> dict:
-    """Write every output of one run into ``out``; ``metrics.json`` last. Returns the metrics."""
+def write_run(out, trace: Trace, *, figures: bool = True, force: bool = False,
+              formats=DEFAULT_FORMATS):
+    """Write every output of one run into ``out``; ``metrics.json`` last.
+
+    Parameters
+    ----------
+    out : str or Path
+        The results folder (see :func:`~bilateral.results.prepare_out_dir`).
+    trace : Trace
+    figures : bool
+        Write the scenario's ``plots``.
+    force : bool
+        Replace another scenario's result.
+    formats : sequence of str
+        Trace formats (``"csv"``, ``"parquet"``, ``"npz"``, ``"mat"``), each written as
+        ``trace.<suffix>``; empty: no trace file.
+
+    Returns
+    -------
+    Metrics
+        What ``metrics.json`` holds (its ``files`` lists every file written).
+    """
     from .plots import PLOTTERS
 
+    formats = parse_formats(list(formats), "formats")
     scenario = trace.scenario
     out = prepare_out_dir(out, scenario, force=force)
     full = trace_with_extras(trace)
     atomic_write_text(Path(out) / "scenario.toml", scenario.to_toml())
-    atomic_write_text(Path(out) / "trace.csv", full.csv_text())
-    written = ["scenario.toml", "trace.csv"]
+    written = ["scenario.toml"]
+    for fmt in formats:
+        name = trace_file_name(fmt)
+        write_trace(full, Path(out) / name, fmt)
+        written.append(name)
     if figures and trace.n_rows > 1:
         for kind in scenario.plots:
             fig, _ = PLOTTERS[kind](trace)
             save_figure(fig, Path(out) / f"{kind}.png")
             written.append(f"{kind}.png")
-    metrics = compute_metrics(trace)
-    metrics["files"] = written
-    metrics["provenance"] = provenance(scenario)
-    atomic_write_json(Path(out) / "metrics.json", metrics)
+    metrics = compute_metrics(trace).replace(files=written, provenance=provenance(scenario))
+    atomic_write_json(Path(out) / "metrics.json", metrics.to_json_dict())
     return metrics

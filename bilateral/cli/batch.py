@@ -177,7 +177,8 @@ def run(args) -> int:
     for chunk in _chunks(runs, args.max_memory * 1e6, workers):
         traces = simulate_batch([sc for _, _, sc in chunk], workers=workers)
         for (source, point, scenario), trace in zip(chunk, traces):
-            rows.append(_row(index, source, point, keys, scenario, compute_metrics(trace)))
+            rows.append(_row(index, source, point, keys, scenario,
+                             compute_metrics(trace).to_json_dict()))
             index += 1
         del traces
     manifest = {

@@ -1,4 +1,5 @@
-"""``bilateral run NAME_OR_FILE [--out DIR] [--set key=value ...]``: simulate one scenario."""
+"""``bilateral run NAME_OR_FILE [--out DIR] [--set key=value ...] [--format FMT,...]``: simulate
+one scenario and write its results."""
 
 from __future__ import annotations
 
@@ -12,6 +13,12 @@ def register(sub) -> None:
     p.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
                    help="override a scenario value, e.g. --set simulation.dt=5e-4")
     p.add_argument("--no-figures", action="store_true", help="skip the PNG figures")
+    p.add_argument("--format", dest="formats", action="append", default=None,
+                   metavar="FMT[,FMT...]",
+                   help="trace file format: csv, parquet, npz, mat (repeatable or a comma "
+                        "list; default csv)")
+    p.add_argument("--no-trace", action="store_true",
+                   help="write no trace file (metrics.json, scenario.toml and figures still)")
     p.add_argument("--force", action="store_true",
                    help="overwrite a results folder that holds another scenario's result")
     p.add_argument("--resolved", action="store_true",
@@ -20,10 +27,16 @@ def register(sub) -> None:
 
 
 def run(args) -> int:
+    from ..errors import ScenarioError
     from ..run_outputs import write_run
     from ..scenario import load_scenario
     from ..simulate import simulate
+    from ..trace_io import parse_formats
 
+    if args.no_trace and args.formats:
+        raise ScenarioError(f"--no-trace: given with --format {','.join(args.formats)}; "
+                            "expected one of them")
+    formats = () if args.no_trace else parse_formats(args.formats, "--format")
     scenario = load_scenario(args.scenario, args.overrides)
     if args.resolved:
         sys.stdout.write(scenario.to_toml())
@@ -33,7 +46,7 @@ def run(args) -> int:
 
     prepare_out_dir(out, scenario, force=args.force)  # refuse early, before simulating
     trace = simulate(scenario)
-    metrics = write_run(out, trace, figures=not args.no_figures, force=True)
+    metrics = write_run(out, trace, figures=not args.no_figures, force=True, formats=formats)
     if trace.status != "ok":
         print(f"bilateral: simulation failed at t = {trace.t_fail:.6g} s: {trace.cause}; "
               f"last good state q_m = {[round(float(v), 6) for v in trace.last_state[0:3]]}, "

@@ -476,7 +476,7 @@ class ChannelSpec(_Spec):
         return v
 
 
-PLOTS = ("position", "error", "velocity", "force")
+PLOTS = ("position", "error", "velocity", "force", "xy", "theta", "sliding", "storage")
 
 
 class Scenario(_Spec):
@@ -492,8 +492,8 @@ class Scenario(_Spec):
     interaction: InteractionSpec = InteractionSpec()
     controllers: ControllersSpec = ControllersSpec()
     channel: ChannelSpec = ChannelSpec()
-    plots: list[Literal["position", "error", "velocity", "force"]] = ["position", "error",
-                                                                       "velocity", "force"]
+    plots: list[Literal["position", "error", "velocity", "force", "xy", "theta", "sliding",
+                        "storage"]] = ["position", "error", "velocity", "force"]
 
     @field_validator("name")
     @classmethod

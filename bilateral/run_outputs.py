@@ -45,9 +45,9 @@ def write_run(out, trace: Trace, *, figures: bool = True, force: bool = False,
         Write the scenario's ``plots``.
     force : bool
         Replace another scenario's result.
-    formats : sequence of str
-        Trace formats (``"csv"``, ``"parquet"``, ``"npz"``, ``"mat"``), each written as
-        ``trace.<suffix>``; empty: no trace file.
+    formats : str or sequence of str
+        Trace formats (``"csv"``, ``"parquet"``, ``"npz"``, ``"mat"``, or a comma list), each
+        written as ``trace.<suffix>``; empty: no trace file.
 
     Returns
     -------
@@ -56,7 +56,7 @@ def write_run(out, trace: Trace, *, figures: bool = True, force: bool = False,
     """
     from .plots import PLOTTERS
 
-    formats = parse_formats(list(formats), "formats")
+    formats = parse_formats(formats, "formats")
     scenario = trace.scenario
     out = prepare_out_dir(out, scenario, force=force)
     full = trace_with_extras(trace)

@@ -111,6 +111,18 @@ def test_run_files_cover_every_format_and_figure():
         assert f"{kind}.png" in RUN_FILES, kind
 
 
+def test_write_run_takes_a_format_name_or_a_list(tmp_path):
+    from bilateral import load_scenario, simulate
+    from bilateral.run_outputs import write_run
+
+    tr = simulate(load_scenario("paper-fig4", {"simulation.duration": 0.05}))
+    assert write_run(tmp_path / "a", tr, formats="parquet", figures=False).files == \
+        ("scenario.toml", "trace.parquet")
+    assert write_run(tmp_path / "b", tr, formats=["npz", "mat"], figures=False).files == \
+        ("scenario.toml", "trace.npz", "trace.mat")
+    assert write_run(tmp_path / "c", tr, formats=(), figures=False).files == ("scenario.toml",)
+
+
 @pytest.mark.parametrize("bad", [["xls"], ["csv", ""]])
 def test_write_run_checks_formats(tmp_path, bad):
     from bilateral import ParameterError, load_scenario, simulate

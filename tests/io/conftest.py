@@ -32,7 +32,8 @@ def synthetic_trace():
     rng = np.random.default_rng(7)
     columns = ["t"] + [f"qm_{i}" for i in range(7)] + ["V", "V_s", "w_0"]
     n = 40
-    data = rng.standard_normal((n, len(columns))) * 10.0 ** rng.integers(-300, 300, (n, len(columns)))
+    scale = 10.0 ** rng.integers(-300, 300, (n, len(columns)))  # every exponent range
+    data = rng.standard_normal((n, len(columns))) * scale
     data[:, 0] = np.arange(n) * 1e-3
     data[:len(SPECIAL), 3] = SPECIAL
     data[:len(SPECIAL), -1] = SPECIAL[::-1]

@@ -74,6 +74,10 @@ class ControllersSpec(Spec):
                     "kinds on a scenario written for one)")
         return self
 
+    def __reduce__(self):
+        # the generated class is rebuilt per registry state, so it is pickled by its content
+        return (_restore, (self.model_dump(mode="python", by_alias=True),))
+
     @model_serializer(mode="wrap")
     def _dump_selected(self, handler):
         data = handler(self)
@@ -84,6 +88,10 @@ class ControllersSpec(Spec):
             elif uses[table] is not None and isinstance(data.get(table), dict):
                 data[table] = {k: v for k, v in data[table].items() if k in uses[table]}
         return data
+
+
+def _restore(data: dict) -> ControllersSpec:
+    return controllers_model().model_validate(data)
 
 
 _MODEL: list = [None, None]  # (registry versions, model)

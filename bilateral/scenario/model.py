@@ -169,7 +169,7 @@ class InteractionSpec(Spec):
         return v
 
 
-PLOTS = ("position", "error", "velocity", "force")
+PLOTS = ("position", "error", "velocity", "force", "xy", "theta", "sliding", "storage")
 
 
 class Scenario(Spec):
@@ -186,8 +186,8 @@ class Scenario(Spec):
     controllers: SerializeAsAny[ControllersSpec] = Field(default_factory=dict,
                                                           validate_default=True)
     channel: SerializeAsAny[ChannelSpec] = Field(default_factory=dict, validate_default=True)
-    plots: list[Literal["position", "error", "velocity", "force"]] = ["position", "error",
-                                                                       "velocity", "force"]
+    plots: list[Literal["position", "error", "velocity", "force", "xy", "theta", "sliding",
+                        "storage"]] = ["position", "error", "velocity", "force"]
 
     @field_validator("controllers", mode="wrap")
     @classmethod

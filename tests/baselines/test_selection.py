@@ -146,3 +146,14 @@ def test_with_controller_checks():
 def test_plot_overlay_rejects_unknown_signal():
     with pytest.raises(ValueError, match="signal: expected 'error' or 'force', got 'speed'"):
         plot_overlay({}, "speed")
+
+
+@pytest.mark.parametrize("kind", ["proposed", "model-based", "four-channel"])
+def test_a_scenario_pickles_and_copies_to_an_equal_one(kind):
+    # process pools and clusters ship scenarios by pickle; [controllers] is a generated model
+    import copy
+    import pickle
+
+    sc = with_controller("paper-fig5", kind)
+    for other in (pickle.loads(pickle.dumps(sc)), copy.deepcopy(sc)):
+        assert other == sc and other.sha256() == sc.sha256()

@@ -157,6 +157,15 @@ class StabilityGains:
                    alpha_0=build_interaction(scenario).alpha_0_bound, M_dm=ms.M_d, B_dm=ms.B_d,
                    K_dm=ms.K_d, M_ds=ss.M_d, B_ds=ss.B_d, K_ds=ss.K_d)
 
+    def to_dict(self) -> dict:
+        """The gains as JSON-ready Python: every matrix as a 3x3 list of lists."""
+        from .items import plain
+
+        return plain({"lambda": self.lam, "alpha_m": self.alpha_m, "alpha_s": self.alpha_s,
+                      "alpha_0": self.alpha_0, "M_dm": self.M_dm, "B_dm": self.B_dm,
+                      "K_dm": self.K_dm, "M_ds": self.M_ds, "B_ds": self.B_ds,
+                      "K_ds": self.K_ds})
+
     def replace(self, **changes) -> "StabilityGains":
         """A copy with some fields changed (validated again)."""
         return replace(self, **changes)
@@ -322,6 +331,38 @@ class Analysis:
         """Every applicable condition holds."""
         return not self.failing
 
+    def to_dict(self) -> dict:
+        """Every condition, the constants, the bounds and the sliding condition as JSON-ready
+        Python (non-finite numbers as ``None``); the fields are listed in
+        ``docs/stability.md``, "``bilateral check --json``"."""
+        from .items import condition_items, plain
+
+        b = self.bounds
+        ult_reason = ("a value, not a test: finite exactly when V_pd and Q_pd hold, which "
+                      "count")
+        bounds = {
+            "delta": b.delta, "alpha_0": b.alpha_0, "c_r": b.c_r, "q": b.q,
+            "p_min": b.p_min, "p_max": b.p_max,
+            "paper": {"value": b.paper, "counted": False,
+                      "reason": "the printed bound; the derivation does not imply it"},
+            "decrease_radius": {"value": b.decrease_radius, "counted": False,
+                                "reason": "the radius beyond which V_x decreases, not a bound "
+                                          "on the trajectory"},
+            "radius": {"value": b.radius, "counted": False,
+                       "reason": "decrease_radius / delta, not a bound on the trajectory"},
+            "ultimate": {"value": b.ultimate, "counted": False, "reason": ult_reason},
+        }
+        return plain({
+            "case": self.case,
+            "gains": self.gains.to_dict(),
+            "conditions": [i.to_dict() for i in condition_items(self)],
+            "constants": {"kappa": self.kappa, "kappa_m": self.kappa_m, "K_min": self.K_min},
+            "bounds": bounds,
+            "sliding": None if self.sliding is None else self.sliding.to_dict(),
+            "holds": self.holds,
+            "failing": [c.key for c in self.failing],
+        })
+
     def to_text(self, title: str = "") -> str:
         """The table that ``bilateral check`` prints (:func:`~.table.format_text`)."""
         from .table import format_text
@@ -343,11 +384,30 @@ def _commutator(lam, mats) -> float:
     return worst
 
 
-def _check_delta(delta) -> float:
-    d = float(as_array("delta", delta, ()))
+def check_delta(delta, name: str = "delta") -> float:
+    """``delta`` as a float in ``(0, 1)``.
+
+    Parameters
+    ----------
+    delta : float
+        The paper's ``0 < delta < 1`` of the ultimate bound.
+    name : str
+        How the caller calls it, for the message (the command line passes ``"--delta"``).
+
+    Raises
+    ------
+    ParameterError
+        Not a finite number in ``(0, 1)``; the message starts with ``name``.
+    ParameterTypeError
+        Not a number.
+    """
+    d = float(as_array(name, delta, ()))
     if not 0.0 < d < 1.0:
-        raise ParameterError(f"delta: expected 0 < delta < 1, got {d}")
+        raise ParameterError(f"{name}: expected 0 < delta < 1, got {d}")
     return d
+
+
+_check_delta = check_delta
 
 
 def evaluate(gains: StabilityGains, delta: float = 0.5, case: str = "auto") -> Analysis:
@@ -491,5 +551,7 @@ def check_scenario(scenario, delta: float = 0.5, **kwargs) -> Analysis:
     kind = scenario.controllers.kind
     if kind != "proposed":
         raise ScenarioError(f"controllers.kind: expected 'proposed' (Section IV's conditions "
-                            f"concern the paper's controller pair), got {kind!r}")
+                            f"concern the paper's controller pair), got {kind!r}; Section IV "
+                            f"says nothing about the stability of {kind!r}: simulate it "
+                            f"(bilateral run) instead")
     return analyse_scenario(scenario, delta, **kwargs)

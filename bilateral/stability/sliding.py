@@ -91,6 +91,13 @@ class SignalBounds:
                 raise ParameterError(f"{name}: expected bounds >= 0, got {arr.tolist()}")
             object.__setattr__(self, name, arr)
 
+    def to_dict(self) -> dict:
+        """The bounds as JSON-ready Python (infinite bounds as ``None``)."""
+        from .items import plain
+
+        return plain({"source": self.source, **{name: getattr(self, name) for name in
+                                                ("v_m", "v_s", "a_m", "u0", "x_m", "x_s")}})
+
 
 class _UnboundedSignals(SignalBounds):
     """Signal bounds of an ideal closed loop that grows without bound (every bound infinite)."""
@@ -142,6 +149,17 @@ class SlidingReport:
     def holds(self) -> bool:
         return bool(self.margin > 0)
 
+    def to_dict(self) -> dict:
+        """The report as JSON-ready Python (non-finite numbers as ``None``)."""
+        from .items import plain
+
+        return plain({"holds": self.holds, "margin": self.margin, "worst_axis": self.worst_axis,
+                      "k_g": self.k_g, "capability": self.capability,
+                      "disturbance": self.disturbance, "margin_axes": self.margin_axes,
+                      "e_norm": self.e_norm, "parameters": self.parameters,
+                      "n_samples": self.n_samples,
+                      "signal_bounds": self.signal_bounds.to_dict()})
+
     @property
     def capability_worst(self) -> float:
         return float(self.capability[self.worst_axis])
@@ -165,6 +183,49 @@ MOTION_FACTOR = 1.25
 
 ACCEL_FACTOR = 2.5
 """Default factor on the ideal loop's peaks of ``|a_m|``, ``|u0|`` (:func:`signal_envelope`)."""
+
+
+def check_factor(value, name: str) -> float:
+    """A factor on the ideal loop's peaks as a float >= 1.
+
+    Parameters
+    ----------
+    value : float
+    name : str
+        How the caller calls it, for the message (``"motion_factor"``; the command line
+        passes ``"--motion-factor"``).
+
+    Raises
+    ------
+    ParameterError
+        Not a finite number >= 1; the message starts with ``name``.
+    """
+    f = float(as_array(name, value, ()))
+    if f < 1:
+        raise ParameterError(f"{name}: expected a value >= 1, got {f}")
+    return f
+
+
+def check_uncertainty(value, name: str = "uncertainty") -> float:
+    """A relative mass error ``0 <= eps < 1`` as a float.
+
+    Parameters
+    ----------
+    value : float
+    name : str
+        How the caller calls it, for the message (the command line passes
+        ``"--uncertainty"``).
+
+    Raises
+    ------
+    ParameterError
+        Not a finite number in ``[0, 1)``; the message starts with ``name``.
+    """
+    eps = float(as_array(name, value, ()))
+    if not 0.0 <= eps < 1.0:
+        raise ParameterError(f"{name}: expected a relative mass error 0 <= uncertainty < 1, "
+                             f"got {eps}")
+    return eps
 
 
 def signal_envelope(scenario, motion_factor: float = MOTION_FACTOR,
@@ -202,11 +263,8 @@ def signal_envelope(scenario, motion_factor: float = MOTION_FACTOR,
     from .closed_loop import ideal_response
     from .conditions import StabilityGains
 
-    fm = float(as_array("motion_factor", motion_factor, ()))
-    fa = float(as_array("accel_factor", accel_factor, ()))
-    for name, f in (("motion_factor", fm), ("accel_factor", fa)):
-        if f < 1:
-            raise ParameterError(f"{name}: expected a value >= 1, got {f}")
+    fm = check_factor(motion_factor, "motion_factor")
+    fa = check_factor(accel_factor, "accel_factor")
     g = StabilityGains.from_scenario(scenario)
     xm0, vm0 = _initial_task_state(build_arm(scenario.master).true, scenario.master)
     xs0, vs0 = _initial_task_state(build_arm(scenario.slave).true, scenario.slave)
@@ -269,10 +327,7 @@ def _coriolis_forms(q, dtheta, kin, m_true) -> np.ndarray:
 def _true_sets(nominal: Planar3R, true: Planar3R, uncertainty):
     if uncertainty is None:
         return [true], "the scenario's true plant"
-    eps = float(as_array("uncertainty", uncertainty, ()))
-    if not 0.0 <= eps < 1.0:
-        raise ParameterError(f"uncertainty: expected a relative mass error 0 <= uncertainty < 1, "
-                             f"got {eps}")
+    eps = check_uncertainty(uncertainty)
     m = np.array(nominal.masses)
     sets = [Planar3R(tuple(m * (1 + eps * np.array(s))), nominal.lengths, nominal.link_model,
                      nominal.home) for s in itertools.product((-1.0, 1.0), repeat=3)]
@@ -470,15 +525,65 @@ class TraceSliding:
     def holds(self) -> bool:
         return bool(self.margin > 0)
 
+    @property
+    def worst(self) -> tuple[int, int]:
+        """``(row, axis)`` of the smallest ``capability - |d|`` (row into :attr:`t`)."""
+        per = self.capability - np.abs(self.d)
+        row, axis = np.unravel_index(int(np.argmin(per)), per.shape)
+        return int(row), int(axis)
+
+    def to_dict(self) -> dict:
+        """A summary as JSON-ready Python: the margin, where it is smallest, per-axis peaks."""
+        from .items import plain
+
+        row, axis = self.worst
+        return plain({"holds": self.holds, "margin": self.margin, "n_rows": len(self.t),
+                      "worst_time": self.t[row], "worst_axis": axis,
+                      "capability_worst": self.capability[row, axis],
+                      "abs_d_worst": abs(self.d[row, axis]),
+                      "max_abs_d": np.abs(self.d).max(axis=0), "peaks": self.peaks})
+
+
+def _delay_rows(trace, scenario) -> int:
+    """The channel delay as a number of logged rows (0 for an ideal channel).
+
+    Raises
+    ------
+    ParameterError
+        The delay is not a whole number of logged rows (``simulation.log_every`` does not
+        divide ``channel.delay / dt``): the signals the slave received are not in the trace.
+    """
+    sim = scenario.simulation
+    steps = int(round(scenario.channel.delay / sim.dt))
+    every = int(sim.log_every)
+    if steps % every:
+        raise ParameterError(
+            f"trace: the channel delay is {steps} control periods and the trace keeps every "
+            f"{every}-th (simulation.log_every = {every}); expected a log_every that divides "
+            f"{steps}, so that the signals the slave received are in the trace")
+    return steps // every
+
 
 def sliding_along_trace(trace, scenario, every: int = 10) -> TraceSliding:
     """``d(t)`` and the sliding margin along a trace, from its scenario's nominal and true arms.
+
+    The slave's ``S`` is built from what it *received*: over a channel delayed by ``T``
+    (``channel.delay``) ``x_m, xd_m, a_m`` reach it ``T`` late, so
+    ``Sdot = -A K_g sw(S) + d`` with::
+
+        d(t) = E_s u0(t) + M_s^-1 (Chat_s - C_s) xd_s(t) + (a_m - xdd_m)(t - T),
+        u0(t) = a_m(t - T) - M_ds^-1 (B_ds ed_s + K_ds e_s + f_e)(t),
+        e_s(t) = x_s(t) - x_m(t - T)
+
+    (``T = 0``: the undelayed formula of the module doc). Before the first packet arrives
+    (``t < T``) the slave holds the master's initial ``x_m, xd_m, a_m`` (the channel starts
+    filled with them), so the last term is ``a_m(0)``: the received velocity is constant.
 
     Parameters
     ----------
     trace : Trace
     scenario : Scenario
-        The scenario that produced ``trace`` (its arms and gains).
+        The scenario that produced ``trace`` (its arms, gains and channel).
     every : int
         Evaluate every ``every``-th row (>= 1); each row costs a few task-space evaluations.
 
@@ -489,7 +594,7 @@ def sliding_along_trace(trace, scenario, every: int = 10) -> TraceSliding:
     Raises
     ------
     ParameterError
-        ``every < 1`` or an empty trace.
+        ``every < 1``, an empty trace, or a delay that is not a whole number of logged rows.
     """
     from ..simulate import build_arm
 
@@ -498,13 +603,16 @@ def sliding_along_trace(trace, scenario, every: int = 10) -> TraceSliding:
         raise ParameterError(f"every: expected an integer >= 1, got {every}")
     if trace.n_rows == 0:
         raise ParameterError("trace: expected at least one row, got an empty trace")
+    shift = _delay_rows(trace, scenario)
     ss = scenario.controllers.slave
     m_ds = as_matrix3("M_d", ss.M_d, spd=True)
     b_ds = as_matrix3("B_d", ss.B_d, spd=True)
     k_ds = as_matrix3("K_d", ss.K_d, spd=True)
     rows = np.arange(0, trace.n_rows, every)
-    get = {k: trace[k][rows] for k in ("qm", "qdm", "qs", "qds", "xm", "xs", "vm", "vs", "fe",
-                                      "fh", "fm", "am")}
+    sent = np.maximum(rows - shift, 0)          # the row whose master packet the slave holds
+    held = rows < shift                         # still the initial packet
+    get = {k: trace[k][rows] for k in ("qs", "qds", "xs", "vs", "fe")}
+    get.update({k: trace[k][sent] for k in ("qm", "qdm", "xm", "vm", "fh", "fm", "am")})
     e, ed = get["xs"] - get["xm"], get["vs"] - get["vm"]
     u0 = get["am"] - (ed @ b_ds.T + e @ k_ds.T + get["fe"]) @ np.linalg.inv(m_ds).T
     slave, master = build_arm(scenario.slave), build_arm(scenario.master)
@@ -516,11 +624,15 @@ def sliding_along_trace(trace, scenario, every: int = 10) -> TraceSliding:
         m_nom, m_true = slave.nominal.task_mass_matrix(q), slave.true.task_mass_matrix(q)
         e_s = np.linalg.solve(m_true, m_nom) - np.eye(3)
         dc = slave.nominal.task_coriolis_matrix(q, qd) - slave.true.task_coriolis_matrix(q, qd)
-        xdd_m = master.true.task_forward_dynamics(get["qm"][n], get["qdm"][n],
-                                                  get["fm"][n] + get["fh"][n])
+        if held[n]:
+            xdd_m = np.zeros(3)
+        else:
+            xdd_m = master.true.task_forward_dynamics(get["qm"][n], get["qdm"][n],
+                                                      get["fm"][n] + get["fh"][n])
         d[n] = e_s @ u0[n] + np.linalg.solve(m_true, dc @ v) + (get["am"][n] - xdd_m)
         cap[n] = comparison_matrix(e_s) @ k
-    peaks = {"v_m": get["vm"], "v_s": get["vs"], "a_m": get["am"], "u0": u0, "x_m": get["xm"],
+    own = {k: trace[k][rows] for k in ("xm", "vm", "am")}   # the master's own signals
+    peaks = {"v_m": own["vm"], "v_s": get["vs"], "a_m": own["am"], "u0": u0, "x_m": own["xm"],
              "x_s": get["xs"]}
     peaks = {name: np.abs(v).max(axis=0) for name, v in peaks.items()}
     return TraceSliding(trace.t[rows], d, cap, float((cap - np.abs(d)).min()), peaks)

@@ -38,27 +38,32 @@ def _rows(a: Analysis):
 def _case_words(a: Analysis) -> str:
     g = a.gains
     if a.case == "passive":
-        return "passive operator (alpha_0 = 0): Section IV.A applies"
+        return ("passive operator (alpha_0 = 0): Section IV.A applies; Section IV.B's rows are "
+                "shown as n/a and do not count")
     return (f"non-passive operator (sup ||alpha_0(t)|| = {fmt_number(g.alpha_0)} N): "
-            "Section IV.B applies")
+            "Section IV.B applies; Section IV.A's rows are shown as n/a and do not count")
 
 
 def bound_lines(a: Analysis) -> list[str]:
     """The ultimate-bound part of the report, one string per line."""
     b = a.bounds
+    finite = ("finite: V_pd and Q_pd hold" if math.isfinite(b.ultimate)
+              else "infinite: V_pd or Q_pd fails")
     return [
         f"Section IV.B constants: kappa = {fmt_number(a.kappa)}, kappa_m = {fmt_number(a.kappa_m)}, "
         f"K_min = {fmt_number(a.K_min)} [N s/m]",
         f"Bounds on ||x_bar||, x_bar = (x_m, x_s, xd_m, xd_s), delta = {fmt_number(b.delta)}, "
-        f"alpha_0 = {fmt_number(b.alpha_0)} N:",
+        f"alpha_0 = {fmt_number(b.alpha_0)} N (values, not tests; the ultimate bound is finite "
+        "exactly when V_pd and Q_pd hold):",
         f"  paper, as printed:  2 alpha_0 / (K_min delta)                    = "
-        f"{fmt_number(b.paper)}   (not implied by the derivation)",
+        f"{fmt_number(b.paper)}   (informational: not implied by the derivation)",
         f"  V decreases beyond: 2 alpha_0 c_r / l_min(Q)                     = "
         f"{fmt_number(b.decrease_radius)}   (c_r = {fmt_number(b.c_r)}, l_min(Q) = {fmt_number(b.q)})",
         f"  Vdot <= -(1 - delta) l_min(Q) ||x_bar||^2 beyond                 = "
         f"{fmt_number(b.radius)}",
         f"  ultimate bound:     radius sqrt(l_max(P_V) / l_min(P_V))         = "
-        f"{fmt_number(b.ultimate)}   (l(P_V) in [{fmt_number(b.p_min)}, {fmt_number(b.p_max)}])",
+        f"{fmt_number(b.ultimate)}   (l(P_V) in [{fmt_number(b.p_min)}, {fmt_number(b.p_max)}]; "
+        f"{finite})",
     ]
 
 
@@ -86,8 +91,8 @@ def verdict_line(a: Analysis) -> str:
     return "FAILS: " + "; ".join(f"{c.key} ({c.text})" for c in a.failing)
 
 
-def format_text(a: Analysis, title: str = "") -> str:
-    """A fixed-width table of every condition, then the bounds and the verdict."""
+def format_text(a: Analysis, title: str = "", verdict: bool = True) -> str:
+    """A fixed-width table of every condition, then the bounds and (``verdict``) the verdict."""
     header = ("key", "condition", "value", "required", "margin", "verdict")
     rows = list(_rows(a))
     widths = [max(len(header[i]), *(len(r[i]) for _, r in rows)) for i in range(6)]
@@ -112,7 +117,8 @@ def format_text(a: Analysis, title: str = "") -> str:
     sl = sliding_lines(a)
     if sl:
         out += [""] + sl
-    out += ["", verdict_line(a)]
+    if verdict:
+        out += ["", verdict_line(a)]
     return "\n".join(out) + "\n"
 
 

@@ -75,7 +75,8 @@ def test_check_simulate(capsys):
     assert "max ||x_bar|| = 0.1962" in out  # the measured number quoted in docs/stability.md
     assert "not exercised" in out
     assert "sliding along the trace" in out and "(holds)" in out
-    assert out.splitlines()[-1].startswith("All 10")
+    assert out.splitlines()[-1] == ("All 13 counted checks hold (10 conditions, 3 along the "
+                                    "simulated trace).")
 
 
 @pytest.mark.parametrize("argv, words", [
@@ -92,7 +93,7 @@ def test_check_simulate(capsys):
     (["check", "paper-fig4", "--uncertainty", "1.2"],
      "uncertainty: expected a relative mass error 0 <= uncertainty < 1, got 1.2"),
     (["check", "paper-fig4", "--motion-factor", "0.5"],
-     "motion_factor: expected a value >= 1, got 0.5"),
+     "argument --motion-factor: expected a value >= 1, got 0.5"),
     (["check", "paper-fig4", "--case", "active"], "invalid choice: 'active'"),
 ])
 def test_check_bad_input(argv, words, capsys):

@@ -8,8 +8,12 @@ count in ``bilateral check --simulate``'s verdict:
     The run reaches the end of ``simulation.duration``: no singular configuration, joint speed
     limit or non-finite state. A bounded loop does not diverge.
 ``ultimate_trace``
-    ``max ||x_bar||`` after the transient is within the ultimate bound, the one bound the
-    derivation proves.
+    ``max ||x_bar||`` over the whole run is within ``max(ultimate, sqrt(l_max(P_V) /
+    l_min(P_V)) ||x_bar(0)||)``: the bound the derivation proves at every ``t`` (Khalil,
+    Thm. 4.18: ``V_x`` grows only inside the decrease radius, so the ideal loop never leaves
+    the level set of ``V_x`` through the larger of the two). No transient window is needed;
+    a trajectory that starts at rest at home (every built-in scenario) is held to the
+    ultimate bound itself.
 ``sliding_trace``
     The sliding condition evaluated exactly along the trace
     (:func:`~bilateral.stability.sliding.sliding_along_trace`): where it fails, ``K_g`` does not
@@ -124,6 +128,22 @@ def _le(value, bound):
     return bound - value, bool(value <= bound)
 
 
+def _xbar0_norm(trace) -> float:
+    if trace.n_rows == 0:
+        return float("nan")
+    return float(np.linalg.norm(np.concatenate([trace[k][0] for k in ("xm", "xs", "vm", "vs")])))
+
+
+def _level_bound(b, x0: float) -> float:
+    """``max(ultimate, sqrt(p_max / p_min) ||x_bar(0)||)``: a bound on ``||x_bar(t)||`` at
+    every ``t`` of the ideal loop (``V_x`` can grow only inside the decrease radius, so
+    ``V_x(t) <= max(V_x(0), p_max radius^2)``); ``inf`` when ``P_V`` is not positive definite.
+    """
+    if not (b.p_min > 0 and math.isfinite(b.ultimate)):
+        return math.inf
+    return max(b.ultimate, math.sqrt(b.p_max / b.p_min) * (0.0 if math.isnan(x0) else x0))
+
+
 def _estimate_drift(trace) -> tuple[float, int]:
     if trace.n_rows == 0:
         return 0.0, 0
@@ -165,13 +185,16 @@ def simulated_checks(trace, analysis, scenario) -> SimulatedChecks:
     ts = sliding_along_trace(trace, scenario, SLIDING_EVERY) if trace.n_rows else None
     b = analysis.bounds
     peak = float("nan") if m is None else m.max_xbar
-    after = "not evaluated" if m is None else f"t >= {m.t_after:.3g} s"
-    stopped = ("not evaluated: the run stopped before the window after the transient"
-               if trace.n_rows else "not evaluated: the trace is empty")
-    margin, holds = _le(peak, b.ultimate)
-    items.append(_item("ultimate_trace", "max ||x_bar|| after the transient <= ultimate",
-                       peak, "<=", b.ultimate, margin, holds, reason=stopped,
-                       note=f"after the transient: {after}"))
+    whole = float("nan") if m is None else m.max_xbar_all
+    x0 = _xbar0_norm(trace)
+    level = _level_bound(b, x0)
+    margin, holds = _le(whole, level)
+    items.append(_item(
+        "ultimate_trace", "max ||x_bar|| <= max(ultimate, sqrt(l_max/l_min(P_V)) ||x_bar(0)||)",
+        whole, "<=", level, margin, holds, reason="not evaluated: the trace is empty",
+        note=f"over the whole run; ||x_bar(0)|| = {x0:.4g}; outside the decrease radius V_x "
+             "decreases, so the ideal loop never leaves the level set of V_x through the larger "
+             "of the two"))
     if ts is not None:
         row, axis = ts.worst
         items.append(_item(

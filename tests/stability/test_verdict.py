@@ -22,7 +22,7 @@ from bilateral.stability.sliding import check_factor, check_uncertainty
 FAST_DELAYED = ["--set", "channel.kind='delay'", "--set", "channel.delay=0.005",
                 "--set", "interaction.alpha_0.frequency=40"]
 # every condition holds, but sign switching every 5 ms with k_g = 20 is unstable: a joint speed
-# exceeds max_joint_speed at t = 0.105 s
+# exceeds max_joint_speed at t = 0.105 s, ||x_bar|| having reached 108
 DIVERGING = ["--set", "simulation.dt=0.005", "--set", "controllers.slave.k_g=20",
              "--set", "interaction.alpha_s=20"]
 
@@ -53,10 +53,27 @@ def test_a_diverging_simulation_fails_the_verdict(capsys):
     assert "diverged at t = 0.105 s" in out
     last = out.splitlines()[-1]
     assert last.startswith("FAILS: sim_status (the run reaches simulation.duration [s]); "
-                           "sliding_trace ")
-    # the bound cannot be measured after the transient: said so, and not counted
+                           "ultimate_trace (")
+    assert "; sliding_trace (" in last
+    # ||x_bar|| reached 108 (the ideal loop, from rest at home, stays within 8.4)
     row = next(line for line in out.splitlines() if line.startswith("  ultimate_trace "))
-    assert row.endswith("not evaluated")
+    assert "107.7" in row and "<= 8.433" in row and row.endswith("FAILS")
+
+
+def test_an_empty_trace_is_not_evaluated():
+    sc = load_scenario("paper-fig4", {"simulation.duration": 0.01})
+    tr = simulate(sc)
+    empty = type(tr)(tr.data[:0], status="diverged", cause="a joint speed exceeded "
+                     "max_joint_speed", t_fail=0.0, scenario=sc)
+    r = check_report(sc, trace=empty)
+    status = {i.key: (i.counted, i.holds, i.reason) for i in r.simulation.items}
+    assert status["sim_status"][:2] == (True, False)
+    assert status["ultimate_trace"] == (False, None, "not evaluated: the trace is empty")
+    assert status["sliding_trace"] == (False, None, "not evaluated: the trace is empty")
+    assert [i.key for i in r.failing] == ["sim_status"]
+    text = r.to_text()
+    assert re.search(r"^  ultimate_trace .*not evaluated$", text, re.M)
+    assert re.search(r"^  paper_trace .*info \(not evaluated\)$", text, re.M)
 
 
 def test_informational_checks_do_not_fail_the_verdict(capsys):
@@ -267,9 +284,10 @@ def test_sliding_along_a_delayed_trace_is_what_S_does():
     """Over a 50 ms channel the slave builds S from what it received. Measure d(t) from S
     itself: S_(k+1) - S_k = dt (-A K_g sign(S_k) + d_k) up to the change of d over a tick, so
     ``(S_(k+1) - S_k) / dt + A K_g sign(S_k)`` estimates d_k. The delayed evaluation agrees
-    with it to the O(dt) of that estimate (0.05 m/s^2 at dt = 2.5e-4 s, measured with and
-    without a delay alike); the undelayed formula misses by up to 4 m/s^2 while the slave
-    still holds the master's first packet (the master starts at 0.3 rad/s)."""
+    with it to the O(dt) of that estimate (measured at dt = 2.5e-4 s: 0.050 m/s^2, and 0.063
+    on the same run without a delay; hence the tolerance 0.1); the undelayed formula misses by
+    4.3 m/s^2 while the slave still holds the master's first packet (the master starts at
+    0.3 rad/s)."""
     sc = load_scenario("paper-fig4", {"simulation.duration": 1.0, "simulation.dt": 2.5e-4,
                                       "channel.kind": "delay", "channel.delay": 0.05,
                                       "master.qd0": [0.3, 0.0, 0.0]})

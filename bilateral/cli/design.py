@@ -24,6 +24,21 @@ def _number(text: str) -> float:
     return value
 
 
+OPTIONS = {"alpha_m": "--alpha-m", "alpha_s": "--alpha-s", "lambda": "--lambda",
+           "delta": "--delta", "uncertainty": "--uncertainty", "alpha_0": "--alpha-0",
+           "frequency": "--frequency", "weight": "--weight", "margin": "--margin"}
+"""The library's name of each option's value -> the option as typed, for error messages."""
+
+
+def _as_typed(exc):
+    """``exc`` with its leading field name replaced by the option the user typed."""
+    msg = str(exc)
+    field, sep, rest = msg.partition(": ")
+    if sep and field in OPTIONS:
+        return type(exc)(f"{OPTIONS[field]}: {rest}")
+    return exc
+
+
 def register(sub) -> None:
     p = sub.add_parser("design", help="find gains that satisfy the paper's stability conditions")
     p.add_argument("--alpha-m", type=_number, required=True, help="operator's gain alpha_m [N s/m]")
@@ -64,9 +79,12 @@ def run(args) -> int:
         raise ParameterError(f"--out: expected a file name ending in .toml, got {str(out)!r}")
     if out.exists() and not args.force:
         raise ParameterError(f"--out: {str(out)!r} exists; expected a new file or --force")
-    design = design_gains(args.alpha_m, args.alpha_s, args.lam, args.delta, args.uncertainty,
-                          args.alpha_0, args.frequency, args.weight, args.margin,
-                          base=args.base, name=args.name or out.stem)
+    try:
+        design = design_gains(args.alpha_m, args.alpha_s, args.lam, args.delta,
+                              args.uncertainty, args.alpha_0, args.frequency, args.weight,
+                              args.margin, base=args.base, name=args.name or out.stem)
+    except ParameterError as exc:
+        raise _as_typed(exc) from None
     atomic_write_text(out, design_toml(design))
     c, a = design.chosen, design.analysis
     g = c.gains

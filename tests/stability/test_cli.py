@@ -126,7 +126,17 @@ def test_design_writes_a_runnable_scenario(tmp_path, capsys):
      "--out: expected a file name ending in .toml, got 'x.txt'"),
     (["design", "--alpha-s", "1", "--out", "x.toml"], "the following arguments are required"),
     (["design", "--alpha-m", "2", "--alpha-s", "1", "--weight", "3", "--out", "x.toml"],
-     "weight: expected 0.0 <= weight <= 1.0, got 3.0"),
+     "bilateral: error: --weight: expected 0.0 <= weight <= 1.0, got 3.0"),
+    # the library's range errors name the option as it was typed
+    (["design", "--alpha-m", "2", "--alpha-s", "1", "--delta", "1.5", "--out", "x.toml"],
+     "bilateral: error: --delta: expected 0.0 < delta < 1.0, got 1.5"),
+    (["design", "--alpha-m", "-1", "--alpha-s", "1", "--out", "x.toml"],
+     "bilateral: error: --alpha-m: expected 0.0 < alpha_m, got -1.0"),
+    (["design", "--alpha-m", "2", "--alpha-s", "1", "--uncertainty", "1.2", "--out", "x.toml"],
+     "bilateral: error: --uncertainty: expected 0.0 <= uncertainty < 1.0, got 1.2"),
+    # an error about the design as a whole keeps its own name
+    (["design", "--alpha-m", "0.5", "--alpha-s", "-5", "--out", "x.toml"],
+     "bilateral: error: design: no gains of the grid satisfy every condition"),
 ])
 def test_design_bad_input(argv, words, capsys, tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)

@@ -22,7 +22,9 @@ import numpy as np
 from .controllers.layout import N_MASTER_STATE, N_SLAVE_STATE
 from .channels import CHANNELS
 from .controllers import CONTROLLER_PAIRS
+from .interaction import ENVIRONMENTS, OPERATORS
 from .loop import compiled_batch
+from .loop.assembly import Parts
 from .robots.planar3r import SINGULARITY_TOL
 from .scenario import Scenario, load_scenario
 from .simulate import PackedRun, make_trace, pack_scenario
@@ -64,7 +66,7 @@ def _stack_direction(runs: list[PackedRun], d: int) -> tuple:
             np.array([r.chan[d].int_state for r in runs], dtype=np.int64), ip, ip_len, fp, fp_len)
 
 
-def _run_group(parts: tuple[str, str], runs: list[PackedRun], log, starts, ends, rows, status,
+def _run_group(parts: tuple[str, str, str, str], runs: list[PackedRun], log, starts, ends, rows, status,
                t_fail, y_last, index) -> None:
     """Run the packed ``runs`` of one controller pair and channel in one compiled call; their
     logs go to
@@ -91,11 +93,14 @@ def _run_group(parts: tuple[str, str], runs: list[PackedRun], log, starts, ends,
             _stack(runs, "log_every", np.int64), _stack(runs, "max_speed"), SINGULARITY_TOL)
     plant = (_stack(runs, "kin_m"), _stack(runs, "theta_m"), _stack(runs, "xhome_m"),
              _stack(runs, "kin_s"), _stack(runs, "theta_s"), _stack(runs, "xhome_s"))
-    kernel = compiled_batch(CONTROLLER_PAIRS.get(parts[0]), CHANNELS.get(parts[1]))
+    kernel = compiled_batch(Parts(CONTROLLER_PAIRS.get(parts[0]), CHANNELS.get(parts[1]),
+                                  OPERATORS.get(parts[2]), ENVIRONMENTS.get(parts[3])))
+    op, op_len = _stack_ragged([r.op_params for r in runs])
+    env, env_len = _stack_ragged([r.env_params for r in runs])
     chan = _stack_direction(runs, 0) + _stack_direction(runs, 1)
     # chunks of one run: a free thread takes the next run (dynamic load balancing)
     with numba.parallel_chunksize(1):
-        kernel(order, grid, _stack(runs, "y0"), plant, _stack(runs, "inter"), mp, mp_len,
+        kernel(order, grid, _stack(runs, "y0"), plant, (op, op_len, env, env_len), mp, mp_len,
                mstate, sp, sp_len, sstate, chan, g_log,
                g_start, g_rows, g_status, g_fail, g_last)
     for j, i in enumerate(index):
@@ -159,7 +164,7 @@ def simulate_batch(scenarios: Iterable, workers: int | None = None, *,
     y_last = np.empty((n, runs[0].y0.shape[0]))
     groups = {}
     for i, r in enumerate(runs):  # one compiled call per combination of parts
-        groups.setdefault((r.pair, r.channel), []).append(i)
+        groups.setdefault((r.pair, r.channel, r.operator, r.environment), []).append(i)
     threads = numba.get_num_threads()
     t0 = time.perf_counter()
     try:

@@ -10,6 +10,7 @@ import numpy as np
 from .channels import ChannelSetup, build_channel
 from .controllers.build import build_controllers
 from .errors import SimulationDiverged
+from .interaction import ENVIRONMENTS, OPERATORS
 from .loop import STATUS_MESSAGES, STATUS_OK
 from .loop.assembly import loop_for
 from .plants import Arms, build_arm, build_interaction, initial_joint_state
@@ -32,6 +33,8 @@ class PackedRun(NamedTuple):
 
     pair: str
     channel: str
+    operator: str
+    environment: str
     n_steps: int
     dt: float
     substeps: int
@@ -44,7 +47,8 @@ class PackedRun(NamedTuple):
     kin_s: np.ndarray
     theta_s: np.ndarray
     xhome_s: np.ndarray
-    inter: np.ndarray
+    op_params: np.ndarray
+    env_params: np.ndarray
     master_params: np.ndarray
     master_state0: np.ndarray
     slave_params: np.ndarray
@@ -73,7 +77,8 @@ class PackedRun(NamedTuple):
                 self.slave_state0.copy())
         ms, sm = self.chan
         chan = (ms.rows, ms.int_state, ms.ip, ms.fp, sm.rows, sm.int_state, sm.ip, sm.fp)
-        return (self.grid, self.y0, self.plant, self.inter, ctrl, chan, log)
+        forces = (self.op_params, self.env_params)
+        return (self.grid, self.y0, self.plant, forces, ctrl, chan, log)
 
 
 def pack_scenario(scenario: Scenario) -> PackedRun:
@@ -86,12 +91,16 @@ def pack_scenario(scenario: Scenario) -> PackedRun:
     qs0, qds0 = initial_joint_state(scenario.slave)
     return PackedRun(
         pair=scenario.controllers.kind, channel=scenario.channel.kind,
+        operator=scenario.operator.kind, environment=scenario.environment.kind,
         n_steps=sim.n_steps, dt=float(sim.dt), substeps=int(sim.substeps),
         log_every=int(sim.log_every), max_speed=float(sim.max_joint_speed),
         y0=np.concatenate([qm0, qdm0, qs0, qds0]),
         kin_m=master.true.kin, theta_m=master.true.theta, xhome_m=master.true.x_home,
         kin_s=slave.true.kin, theta_s=slave.true.theta, xhome_s=slave.true.x_home,
-        inter=inter.packed,
+        op_params=np.ascontiguousarray(OPERATORS.get(scenario.operator.kind).build(scenario),
+                                       dtype=float),
+        env_params=np.ascontiguousarray(
+            ENVIRONMENTS.get(scenario.environment.kind).build(scenario), dtype=float),
         master_params=ctrl.master_params, master_state0=ctrl.master_state0,
         slave_params=ctrl.slave_params, slave_state0=ctrl.slave_state0,
         chan=build_channel(scenario.channel, sim))

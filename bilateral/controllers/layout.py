@@ -17,6 +17,8 @@ estimate ``theta_hat`` (logged as ``theta_0..5``), its ``xr`` group its referenc
 
 from __future__ import annotations
 
+from ..layouts import offsets
+
 MASTER_INPUTS = (
     ("x", 3, "master task pose from home x_m [m, m, rad]"),
     ("xd", 3, "master task velocity xd_m [m/s, m/s, rad/s]"),
@@ -52,15 +54,6 @@ MASTER_STATE = (
 SLAVE_STATE = (
     ("own", 8, "the controller's own use"),
 )
-
-
-def offsets(groups) -> tuple[dict[str, int], int]:
-    """``({name: offset}, total width)`` of a layout."""
-    out, col = {}, 0
-    for name, width, _ in groups:
-        out[name] = col
-        col += width
-    return out, col
 
 
 _MI, N_MASTER_IN = offsets(MASTER_INPUTS)

@@ -1,5 +1,19 @@
-"""Operator and environment models of the paper (Section II.B)."""
+"""Operators and environments: the registries (:mod:`.registry`), the paper's models
+(:mod:`.paper`, registered as ``"paper"``) and their array-level forms (:mod:`.models`)."""
 
+from . import paper  # noqa: F401  (registers the paper's operator and environment)
 from .models import Interaction, pack_interaction
+from .registry import (
+    ENVIRONMENTS,
+    OPERATORS,
+    Environment,
+    EnvironmentSpec,
+    Operator,
+    OperatorSpec,
+    register_environment,
+    register_operator,
+)
 
-__all__ = ["Interaction", "pack_interaction"]
+__all__ = ["ENVIRONMENTS", "OPERATORS", "Environment", "EnvironmentSpec", "Interaction",
+           "Operator", "OperatorSpec", "pack_interaction", "register_environment",
+           "register_operator"]

@@ -34,7 +34,7 @@ The batch kernel runs many closed loops in one compiled call, spread over thread
 executes exactly the single-run loop, so a run gives the same bits alone or in a batch.
 """
 
-from .assembly import compiled_batch, compiled_loop
+from .assembly import Parts, compiled_batch, compiled_loop, compiled_plant_rhs, parts_of
 from .planar_plant import plant_rhs_into
 from .status import (
     STATUS_MESSAGES,
@@ -47,6 +47,7 @@ from .status import (
 
 __all__ = [
     "STATUS_MESSAGES", "STATUS_NONFINITE", "STATUS_OK", "STATUS_SINGULAR_MASTER",
-    "STATUS_SINGULAR_SLAVE", "STATUS_SPEED", "compiled_batch", "compiled_loop",
+    "STATUS_SINGULAR_SLAVE", "STATUS_SPEED", "Parts", "compiled_batch", "compiled_loop",
+    "compiled_plant_rhs", "parts_of",
     "plant_rhs_into",
 ]

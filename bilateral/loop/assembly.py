@@ -1,11 +1,13 @@
 """The loop assembled per combination of parts: one compiled, cached specialisation each.
 
 :func:`compiled_loop` returns :func:`bilateral.loop.run.run_loop` compiled with a controller
-pair's steps and a channel's kernels bound in (see :mod:`bilateral._specialise`);
-:func:`compiled_batch` the batch kernel calling that loop. Both are built on first use and kept
-for the process; numba's disk cache keeps their machine code between processes, under a name
-that identifies the parts and, for a part defined outside the package, a hash of its source
-file (numba's cache checks only the loop's own file).
+pair's steps, a channel's kernels and an operator's and environment's force kernels bound in
+(see :mod:`bilateral._specialise`): the plant kernels that evaluate the forces at every RK4
+stage are specialised first, then the tick's integration, then the loop. :func:`compiled_batch`
+is the batch kernel calling that loop. Everything is built on first use and kept for the
+process; numba's disk cache keeps the machine code between processes, under names that
+identify the parts and, for a part defined outside the package, a hash of its source file
+(numba's cache checks only the file that defines a function).
 """
 
 from __future__ import annotations
@@ -14,17 +16,41 @@ import hashlib
 import inspect
 import re
 from pathlib import Path
+from typing import NamedTuple
 
 from numba import njit
 
 from .._specialise import respecialise
 from ..channels import CHANNELS
 from ..controllers import CONTROLLER_PAIRS
+from ..interaction import ENVIRONMENTS, OPERATORS
+from . import planar_plant as _plant
 from . import run as _run
 
 _PACKAGE = Path(__file__).resolve().parent.parent
-_LOOPS: dict = {}
-_BATCHES: dict = {}
+_CACHE: dict = {}
+
+
+class Parts(NamedTuple):
+    """The registry records one loop is compiled for."""
+
+    pair: object
+    channel: object
+    operator: object
+    environment: object
+
+    def kernels(self) -> tuple:
+        """Every compiled function the parts contribute (their identity keys the loop)."""
+        return (self.pair.master_step, self.pair.slave_step, self.channel.send,
+                self.channel.receive, self.operator.drive, self.operator.force,
+                self.environment.force)
+
+
+def parts_of(scenario) -> Parts:
+    """The registered parts a validated scenario names."""
+    return Parts(CONTROLLER_PAIRS.get(scenario.controllers.kind),
+                 CHANNELS.get(scenario.channel.kind), OPERATORS.get(scenario.operator.kind),
+                 ENVIRONMENTS.get(scenario.environment.kind))
 
 
 def _source_tag(*funcs) -> str:
@@ -44,44 +70,66 @@ def _ident(name: str) -> str:
     return re.sub(r"\W", "_", name)
 
 
-def specialisation_name(pair, channel) -> str:
-    """Identifier of the loop compiled for a controller pair and a channel (records)."""
-    tag = _source_tag(pair.master_step, pair.slave_step, channel.send, channel.receive)
-    return f"run_loop__{_ident(pair.name)}__{_ident(channel.name)}{tag}"
+def _tag(*records_and_funcs) -> str:
+    names = [_ident(r.name) for r in records_and_funcs if hasattr(r, "name")]
+    return "__".join(names)
 
 
-def _key(pair, channel) -> tuple:
-    return (pair.name, pair.master_step, pair.slave_step, channel.name, channel.send,
-            channel.receive)
+def specialisation_name(parts: Parts) -> str:
+    """Identifier of the loop compiled for ``parts``."""
+    return (f"run_loop__{_tag(parts.pair, parts.channel, parts.operator, parts.environment)}"
+            f"{_source_tag(*parts.kernels())}")
 
 
-def compiled_loop(pair, channel):
-    """:func:`~bilateral.loop.run.run_loop` compiled for the controller pair ``pair`` and the
-    channel ``channel`` (registry records)."""
-    key = _key(pair, channel)
-    loop = _LOOPS.get(key)
-    if loop is None:
-        loop = njit(cache=True)(respecialise(
-            _run.run_loop, specialisation_name(pair, channel), master_step=pair.master_step,
-            slave_step=pair.slave_step, channel_send=channel.send,
-            channel_receive=channel.receive))
-        _LOOPS[key] = loop
-    return loop
+def _compile(template, name, options, **rebind):
+    key = (name, template, tuple(sorted((k, id(v)) for k, v in rebind.items())))
+    func = _CACHE.get(key)
+    if func is None:
+        func = njit(cache=True, **options)(respecialise(template, name, **rebind))
+        _CACHE[key] = func
+    return func
 
 
-def compiled_batch(pair, channel):
-    """:func:`~bilateral.loop.run.run_batch` calling :func:`compiled_loop` of the parts."""
-    key = _key(pair, channel)
-    batch = _BATCHES.get(key)
-    if batch is None:
-        name = specialisation_name(pair, channel).replace("run_loop__", "run_batch__", 1)
-        batch = njit(cache=True, parallel=True)(respecialise(
-            _run.run_batch, name, run_loop=compiled_loop(pair, channel)))
-        _BATCHES[key] = batch
-    return batch
+def _plant_kernels(operator, environment) -> dict:
+    """The plant kernels of one operator and environment: stage accelerations (inlined into
+    the RK4 step), the RK4 step, the plant's derivative and the drive's cache."""
+    tag = f"{_tag(operator, environment)}{_source_tag(operator.drive, operator.force, environment.force)}"
+    forces = {"operator_force": operator.force, "environment_force": environment.force}
+    stage = _compile(_plant._stage_qdd, f"_stage_qdd__{tag}", {"inline": "always"}, **forces)
+    rk4 = _compile(_plant.rk4_step, f"rk4_step__{tag}", {"inline": "always"}, _stage_qdd=stage)
+    rhs = _compile(_plant.plant_rhs, f"plant_rhs__{tag}", {}, **forces)
+    alpha_at = _compile(_run._alpha_at, f"_alpha_at__{tag}", {"inline": "always"},
+                        operator_drive=operator.drive)
+    integrate = _compile(_run._integrate_tick, f"_integrate_tick__{tag}", {"inline": "always"},
+                         rk4_step=rk4, plant_rhs=rhs, _alpha_at=alpha_at)
+    return {"rhs": rhs, "alpha_at": alpha_at, "integrate": integrate, "tag": tag}
+
+
+def compiled_loop(parts: Parts):
+    """:func:`~bilateral.loop.run.run_loop` compiled for ``parts``."""
+    k = _plant_kernels(parts.operator, parts.environment)
+    return _compile(_run.run_loop, specialisation_name(parts), {},
+                    master_step=parts.pair.master_step, slave_step=parts.pair.slave_step,
+                    channel_send=parts.channel.send, channel_receive=parts.channel.receive,
+                    operator_force=parts.operator.force,
+                    environment_force=parts.environment.force,
+                    _alpha_at=k["alpha_at"], _integrate_tick=k["integrate"])
+
+
+def compiled_batch(parts: Parts):
+    """:func:`~bilateral.loop.run.run_batch` calling :func:`compiled_loop` of ``parts``."""
+    name = specialisation_name(parts).replace("run_loop__", "run_batch__", 1)
+    return _compile(_run.run_batch, name, {"parallel": True}, run_loop=compiled_loop(parts))
+
+
+def compiled_plant_rhs(operator, environment):
+    """:func:`~bilateral.loop.planar_plant.plant_rhs_into` compiled for an operator and an
+    environment (registry records)."""
+    k = _plant_kernels(operator, environment)
+    return _compile(_plant.plant_rhs_into, f"plant_rhs_into__{k['tag']}", {},
+                    plant_rhs=k["rhs"], operator_drive=operator.drive)
 
 
 def loop_for(scenario):
     """The compiled loop of a validated scenario's parts."""
-    return compiled_loop(CONTROLLER_PAIRS.get(scenario.controllers.kind),
-                         CHANNELS.get(scenario.channel.kind))
+    return compiled_loop(parts_of(scenario))

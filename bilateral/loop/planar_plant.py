@@ -9,7 +9,6 @@ from __future__ import annotations
 
 from numba import njit
 
-from ..interaction.models import alpha_0_tuple, environment_force_tuple, operator_force_alpha
 from ..robots.planar3r_kernels import (
     arm_trig,
     forward_dynamics_factored,
@@ -17,6 +16,24 @@ from ..robots.planar3r_kernels import (
     mass_factor_trig,
     pose_jacobian_trig,
 )
+
+
+# Stubs the assembly replaces (bilateral.loop.assembly): they raise when called, and are
+# typed like the kernels they stand for, so that the templates compile.
+@njit(cache=True)
+def operator_force(drive, x, xd, params):
+    if params.shape[0] >= 0:
+        raise ValueError("the plant kernels are templates: compile them for an operator "
+                         "(bilateral.loop.assembly)")
+    return (0.0, 0.0, 0.0)
+
+
+@njit(cache=True)
+def environment_force(t, x, xd, params):
+    if params.shape[0] >= 0:
+        raise ValueError("the plant kernels are templates: compile them for an environment "
+                         "(bilateral.loop.assembly)")
+    return (0.0, 0.0, 0.0)
 
 
 @njit(cache=True)
@@ -95,17 +112,19 @@ def _dydt(y, qdd_m, qdd_s):
 
 
 @njit(cache=True)
-def plant_rhs(alpha, y, tau_m, tau_s, par):
-    """Plant derivative of the 12-tuple ``y`` with ``alpha = alpha_0(t)`` given.
+def plant_rhs(t, alpha, y, tau_m, tau_s, par):
+    """Plant derivative of the 12-tuple ``y`` at time ``t`` with the operator's drive
+    ``alpha`` at ``t`` given.
 
-    ``par = (kin_m, theta_m, xhome_m, kin_s, theta_s, xhome_s, inter)`` as tuples.
+    ``par = (kin_m, theta_m, xhome_m, kin_s, theta_s, xhome_s, op, env)``: the arms as tuples,
+    the operator's and the environment's parameter arrays.
     """
-    kin_m, theta_m, xhome_m, kin_s, theta_s, xhome_s, inter = par
+    kin_m, theta_m, xhome_m, kin_s, theta_s, xhome_s, op, env = par
     tr, jac, x, xd = arm_task(y[0], y[1], y[2], y[3], y[4], y[5], kin_m, xhome_m)
-    fh = operator_force_alpha(alpha, x[0], x[1], x[2], xd[0], xd[1], xd[2], inter)
+    fh = operator_force(alpha, x, xd, op)
     qdd_m = _master_qdd(theta_m, tr, jac, fh, y[3], y[4], y[5], tau_m)
     tr, jac, x, xd = arm_task(y[6], y[7], y[8], y[9], y[10], y[11], kin_s, xhome_s)
-    fe = environment_force_tuple(x[0], x[1], x[2], xd[0], xd[1], xd[2], inter)
+    fe = environment_force(t, x, xd, env)
     qdd_s = _slave_qdd(theta_s, tr, jac, fe, y[9], y[10], y[11], tau_s)
     return _dydt(y, qdd_m, qdd_s)
 
@@ -132,40 +151,39 @@ def _stage_prep(q, theta):
 
 
 @njit(cache=True, inline="always")
-def _stage_qdd(prep_m, prep_s, qm, vm, qs, vs, alpha, tau_m, tau_s, par):
+def _stage_qdd(prep_m, prep_s, qm, vm, qs, vs, t, alpha, tau_m, tau_s, par):
     """Joint accelerations of both arms at an RK4 stage prepared by :func:`_stage_prep`.
 
     Inlined (numba IR level) with :func:`rk4_step` into the loop: passing the parameter tuples
     through calls costs more than the work (about 8 % of a tick).
     """
-    kin_m, theta_m, xhome_m, kin_s, theta_s, xhome_s, inter = par
+    kin_m, theta_m, xhome_m, kin_s, theta_s, xhome_s, op, env = par
     tr_m, L_m = prep_m
     tr_s, L_s = prep_s
     px, py, j00, j01, j02, j10, j11, j12 = pose_jacobian_trig(kin_m, tr_m[0], tr_m[1], tr_m[2],
                                                               tr_m[3], tr_m[4], tr_m[5])
-    fh = operator_force_alpha(alpha, px - xhome_m[0], py - xhome_m[1],
-                              qm[0] + qm[1] + qm[2] - xhome_m[2],
-                              j00 * vm[0] + j01 * vm[1] + j02 * vm[2],
-                              j10 * vm[0] + j11 * vm[1] + j12 * vm[2], vm[0] + vm[1] + vm[2],
-                              inter)
+    fh = operator_force(alpha, (px - xhome_m[0], py - xhome_m[1],
+                                qm[0] + qm[1] + qm[2] - xhome_m[2]),
+                        (j00 * vm[0] + j01 * vm[1] + j02 * vm[2],
+                         j10 * vm[0] + j11 * vm[1] + j12 * vm[2], vm[0] + vm[1] + vm[2]), op)
     qdd_m = master_qdd_factored(theta_m, tr_m, L_m, (j00, j01, j02, j10, j11, j12), fh,
                           vm[0], vm[1], vm[2], tau_m)
     px, py, j00, j01, j02, j10, j11, j12 = pose_jacobian_trig(kin_s, tr_s[0], tr_s[1], tr_s[2],
                                                               tr_s[3], tr_s[4], tr_s[5])
-    fe = environment_force_tuple(px - xhome_s[0], py - xhome_s[1],
-                                 qs[0] + qs[1] + qs[2] - xhome_s[2],
-                                 j00 * vs[0] + j01 * vs[1] + j02 * vs[2],
-                                 j10 * vs[0] + j11 * vs[1] + j12 * vs[2], vs[0] + vs[1] + vs[2],
-                                 inter)
+    fe = environment_force(t, (px - xhome_s[0], py - xhome_s[1],
+                               qs[0] + qs[1] + qs[2] - xhome_s[2]),
+                           (j00 * vs[0] + j01 * vs[1] + j02 * vs[2],
+                            j10 * vs[0] + j11 * vs[1] + j12 * vs[2], vs[0] + vs[1] + vs[2]), env)
     qdd_s = slave_qdd_factored(theta_s, tr_s, L_s, (j00, j01, j02, j10, j11, j12), fe,
                          vs[0], vs[1], vs[2], tau_s)
     return qdd_m, qdd_s
 
 
 @njit(cache=True, inline="always")
-def rk4_step(y, qdd1_m, qdd1_s, alpha_mid, alpha_end, h, h2, h6, tau_m, tau_s, par):
+def rk4_step(y, qdd1_m, qdd1_s, t_mid, alpha_mid, t_end, alpha_end, h, h2, h6, tau_m, tau_s,
+             par):
     """Stages 2-4 of one RK4 step of the 12-tuple ``y`` and the update; stage 1's joint
-    accelerations ``qdd1_*`` are given.
+    accelerations ``qdd1_*`` are given, and the stage times with the operator's drive at them.
 
     The arithmetic is that of ``y + h/6 (k1 + 2 k2 + 2 k3 + k4)`` with ``k_i = rhs(y_i)``, in an
     order that overlaps work. A stage's joint angles depend only on the previous stage's
@@ -183,14 +201,14 @@ def rk4_step(y, qdd1_m, qdd1_s, alpha_mid, alpha_end, h, h2, h6, tau_m, tau_s, p
     # stage 3: angles q + h/2 v2
     q3m, q3s = _lin3(qm, h2, v2m), _lin3(qs, h2, v2s)
     p3m, p3s = _stage_prep(q3m, theta_m), _stage_prep(q3s, theta_s)
-    qdd2_m, qdd2_s = _stage_qdd(p2m, p2s, q2m, v2m, q2s, v2s, alpha_mid, tau_m, tau_s, par)
+    qdd2_m, qdd2_s = _stage_qdd(p2m, p2s, q2m, v2m, q2s, v2s, t_mid, alpha_mid, tau_m, tau_s, par)
     v3m, v3s = _lin3(vm, h2, qdd2_m), _lin3(vs, h2, qdd2_s)
     # stage 4: angles q + h v3
     q4m, q4s = _lin3(qm, h, v3m), _lin3(qs, h, v3s)
     p4m, p4s = _stage_prep(q4m, theta_m), _stage_prep(q4s, theta_s)
-    qdd3_m, qdd3_s = _stage_qdd(p3m, p3s, q3m, v3m, q3s, v3s, alpha_mid, tau_m, tau_s, par)
+    qdd3_m, qdd3_s = _stage_qdd(p3m, p3s, q3m, v3m, q3s, v3s, t_mid, alpha_mid, tau_m, tau_s, par)
     v4m, v4s = _lin3(vm, h, qdd3_m), _lin3(vs, h, qdd3_s)
-    qdd4_m, qdd4_s = _stage_qdd(p4m, p4s, q4m, v4m, q4s, v4s, alpha_end, tau_m, tau_s, par)
+    qdd4_m, qdd4_s = _stage_qdd(p4m, p4s, q4m, v4m, q4s, v4s, t_end, alpha_end, tau_m, tau_s, par)
     # k_i = (v_i, qdd_i) with v_1 = qd
     nqm = _rk4_combine(qm, h6, vm, v2m, v3m, v4m)
     nvm = _rk4_combine(vm, h6, qdd1_m, qdd2_m, qdd3_m, qdd4_m)
@@ -216,23 +234,26 @@ def tuple12(a):
 
 
 @njit(cache=True)
-def interaction_tuple(p):
-    return (p[0], p[1], p[2], p[3], p[4], p[5], p[6], p[7], p[8], p[9], p[10], p[11], p[12],
-            p[13], p[14], p[15], p[16], p[17], p[18], p[19], p[20], p[21], p[22])
+def operator_drive(t, params):
+    if params.shape[0] >= 0:
+        raise ValueError("the plant kernels are templates: compile them for an operator "
+                         "(bilateral.loop.assembly)")
+    return (0.0, 0.0, 0.0)
 
 
 @njit(cache=True)
 def plant_rhs_into(t, y, tau_m, tau_s, kin_m, theta_m, xhome_m, kin_s, theta_s, xhome_s,
-                   inter, work, dy):
-    """Time derivative of the plant state ``y = (q_m, qd_m, q_s, qd_s)``, shape (12,).
+                   op, env, dy):
+    """Time derivative of the plant state ``y = (q_m, qd_m, q_s, qd_s)``, shape (12,), into
+    ``dy``.
 
-    ``tau_m``, ``tau_s``: joint torques commanded [N m], held; the operator's and the
-    environment's forces are evaluated at ``(t, y)``. ``work`` is unused (kept for callers).
+    ``tau_m``, ``tau_s``: joint torques commanded [N m], held; the operator's (parameters
+    ``op``) and the environment's (``env``) forces are evaluated at ``(t, y)``. A template:
+    :func:`bilateral.loop.assembly.compiled_plant_rhs` compiles it for an operator and an
+    environment.
     """
     par = (tuple3(kin_m), tuple6(theta_m), tuple3(xhome_m), tuple3(kin_s),
-           tuple6(theta_s), tuple3(xhome_s), interaction_tuple(inter))
-    d = plant_rhs(alpha_0_tuple(t, inter), tuple12(y), tuple3(tau_m), tuple3(tau_s), par)
+           tuple6(theta_s), tuple3(xhome_s), op, env)
+    d = plant_rhs(t, operator_drive(t, op), tuple12(y), tuple3(tau_m), tuple3(tau_s), par)
     for i in range(12):
         dy[i] = d[i]
-
-

@@ -12,14 +12,17 @@ Arguments are grouped as tuples (numba passes them unboxed):
     stops a run [rad/s], the ``|sin q2|`` below which an arm is singular;
 ``plant = (kin_m, theta_m, xhome_m, kin_s, theta_s, xhome_s)``
     the true arms: link lengths [m], base parameters [kg m^2], home pose;
+``forces = (op, env)``
+    the operator's and the environment's parameter arrays;
 ``ctrl = (mp, mstate, sp, sstate)``
     the controllers' packed parameters and states (updated in place);
 ``chan = (rows_ms, ncs_ms, ip_ms, fp_ms, rows_sm, ncs_sm, ip_sm, fp_sm)``
     each direction of the channel (master -> slave, slave -> master): ring-buffer rows,
     integer-state entries and parameters (:mod:`bilateral.channels.registry`).
 
-The channel's kernels are the global names ``channel_send`` and ``channel_receive``, bound per
-channel like the controllers' steps.
+The channel's kernels are the global names ``channel_send`` and ``channel_receive``, and the
+operator's and environment's ``operator_drive``, ``operator_force``, ``environment_force`` (here
+and in :mod:`.planar_plant`), bound per part like the controllers' steps.
 """
 
 from __future__ import annotations
@@ -28,19 +31,22 @@ import numpy as np
 from numba import njit, prange
 
 from ..controllers.layout import N_MASTER_IN, N_MASTER_OUT, N_SLAVE_IN, N_SLAVE_OUT
-from ..interaction.models import alpha_0_tuple, environment_force_tuple, operator_force_alpha
 from .kernels import log_estimates, log_row, master_inputs_into, slave_inputs_into
 from .planar_plant import (
-    arm_task, interaction_tuple, joint_torque, mass_factor, master_qdd_factored, plant_rhs,
-    rk4_step, slave_qdd_factored, tuple3, tuple6, tuple12,
+    arm_task, environment_force, joint_torque, mass_factor, master_qdd_factored,
+    operator_drive, operator_force, plant_rhs, rk4_step, slave_qdd_factored, tuple3, tuple6,
+    tuple12,
 )
 from .status import STATUS_OK, check_measured
 
 
+# Stubs the assembly replaces (bilateral.loop.assembly): they raise when called, and are
+# typed like the kernels they stand for, so that the template compiles.
 @njit(cache=True)
 def channel_send(k, buf, cs, packet, ip, fp):
-    raise ValueError("run_loop is a template: compile it for a channel "
-                     "(bilateral.loop.assembly.compiled_loop)")
+    if k >= 0:
+        raise ValueError("run_loop is a template: compile it for a channel "
+                         "(bilateral.loop.assembly.compiled_loop)")
 
 
 @njit(cache=True)
@@ -64,10 +70,11 @@ def slave_step(t, state, inputs, params, dt, out, meas):
 
 
 @njit(cache=True, inline="always")
-def _alpha_at(t, t_alpha, alpha, inter):
-    """``alpha_0(t)`` and the time it is for, evaluated anew only if ``t`` is another time."""
+def _alpha_at(t, t_alpha, alpha, op):
+    """The operator's drive at ``t`` and the time it is for, evaluated anew only if ``t`` is
+    another time than ``t_alpha``."""
     if t != t_alpha:
-        return alpha_0_tuple(t, inter), t
+        return operator_drive(t, op), t
     return alpha, t_alpha
 
 
@@ -80,7 +87,7 @@ def _integrate_tick(y, t, h, substeps, tau_m, tau_s, par, tr_m, L_m, jac_m, fh, 
     ``jac_*``), mass-matrix factors ``L_*`` and forces ``fh``, ``fe`` are reused. Returns the
     new state and the last ``alpha_0`` evaluation ``(t_alpha, alpha)``.
     """
-    theta_m, theta_s, inter = par[1], par[4], par[6]
+    theta_m, theta_s, op = par[1], par[4], par[6]
     h2 = 0.5 * h
     h6 = h / 6.0
     for sub in range(substeps):
@@ -90,19 +97,22 @@ def _integrate_tick(y, t, h, substeps, tau_m, tau_s, par, tr_m, L_m, jac_m, fh, 
             qdd1_s = slave_qdd_factored(theta_s, tr_s, L_s, jac_s, fe, y[9], y[10], y[11],
                                         tau_s)
         else:
-            alpha, t_alpha = _alpha_at(ts, t_alpha, alpha, inter)
-            k1 = plant_rhs(alpha, y, tau_m, tau_s, par)
+            alpha, t_alpha = _alpha_at(ts, t_alpha, alpha, op)
+            k1 = plant_rhs(ts, alpha, y, tau_m, tau_s, par)
             qdd1_m = (k1[3], k1[4], k1[5])
             qdd1_s = (k1[9], k1[10], k1[11])
-        alpha, t_alpha = _alpha_at(ts + 0.5 * h, t_alpha, alpha, inter)
+        t_mid = ts + 0.5 * h
+        alpha, t_alpha = _alpha_at(t_mid, t_alpha, alpha, op)
         alpha_mid = alpha
-        alpha, t_alpha = _alpha_at(ts + h, t_alpha, alpha, inter)
-        y = rk4_step(y, qdd1_m, qdd1_s, alpha_mid, alpha, h, h2, h6, tau_m, tau_s, par)
+        t_end = ts + h
+        alpha, t_alpha = _alpha_at(t_end, t_alpha, alpha, op)
+        y = rk4_step(y, qdd1_m, qdd1_s, t_mid, alpha_mid, t_end, alpha, h, h2, h6, tau_m, tau_s,
+                     par)
     return y, t_alpha, alpha
 
 
 @njit(cache=True)
-def run_loop(grid, y0, plant, inter, ctrl, chan, log):
+def run_loop(grid, y0, plant, forces, ctrl, chan, log):
     """Run the closed loop for ``grid[0]`` ticks, writing rows into ``log``.
 
     ``log`` (C-contiguous) has at least ``ceil(n_steps / log_every)`` rows; rows that are not
@@ -114,9 +124,10 @@ def run_loop(grid, y0, plant, inter, ctrl, chan, log):
     kin_m, theta_m, xhome_m, kin_s, theta_s, xhome_s = plant
     mp, mstate, sp, sstate = ctrl
     rows_ms, ncs_ms, ip_ms, fp_ms, rows_sm, ncs_sm, ip_sm, fp_sm = chan
+    op, env = forces
     par = (tuple3(kin_m), tuple6(theta_m), tuple3(xhome_m), tuple3(kin_s),
-           tuple6(theta_s), tuple3(xhome_s), interaction_tuple(inter))
-    kin_mt, theta_mt, xhome_mt, kin_st, theta_st, xhome_st, inter_t = par
+           tuple6(theta_s), tuple3(xhome_s), op, env)
+    kin_mt, theta_mt, xhome_mt, kin_st, theta_st, xhome_st = par[0:6]
     y = tuple12(y0)
     y_prev = y
     min_ = np.empty(N_MASTER_IN)
@@ -141,9 +152,9 @@ def run_loop(grid, y0, plant, inter, ctrl, chan, log):
     for k in range(n_steps):
         t = k * dt
         # 1. measurements
-        alpha, t_alpha = _alpha_at(t, t_alpha, alpha, inter_t)
-        fh = operator_force_alpha(alpha, xm[0], xm[1], xm[2], xdm[0], xdm[1], xdm[2], inter_t)
-        fe = environment_force_tuple(xs[0], xs[1], xs[2], xds[0], xds[1], xds[2], inter_t)
+        alpha, t_alpha = _alpha_at(t, t_alpha, alpha, op)
+        fh = operator_force(alpha, xm, xdm, op)
+        fe = environment_force(t, xs, xds, env)
         # RK4 stage 1's mass-matrix factors need only the measured angles: issued now, they
         # execute under the controllers
         L_m = mass_factor(theta_mt, tr_m)
@@ -187,7 +198,7 @@ def run_loop(grid, y0, plant, inter, ctrl, chan, log):
 
 
 @njit(cache=True, parallel=True)
-def run_batch(order, grid, y0, plant, inter, mp, mp_len, mstate, sp, sp_len, sstate,
+def run_batch(order, grid, y0, plant, forces, mp, mp_len, mstate, sp, sp_len, sstate,
               chan, log, log_start, rows_out, status_out, t_fail_out, y_last_out):
     """Run many closed loops of one controller pair in one call, over numba's threads.
 
@@ -202,13 +213,15 @@ def run_batch(order, grid, y0, plant, inter, mp, mp_len, mstate, sp, sp_len, sst
     """
     n_steps, dt, substeps, log_every, max_speed, sing_tol = grid
     kin_m, theta_m, xhome_m, kin_s, theta_s, xhome_s = plant
+    op, op_len, env, env_len = forces
     rows_ms, ncs_ms, ip_ms, ip_ms_len, fp_ms, fp_ms_len = chan[0:6]
     rows_sm, ncs_sm, ip_sm, ip_sm_len, fp_sm, fp_sm_len = chan[6:12]
     for j in prange(order.shape[0]):
         r = order[j]
         rows, status, t_fail, y_last = run_loop(
             (n_steps[r], dt[r], substeps[r], log_every[r], max_speed[r], sing_tol), y0[r],
-            (kin_m[r], theta_m[r], xhome_m[r], kin_s[r], theta_s[r], xhome_s[r]), inter[r],
+            (kin_m[r], theta_m[r], xhome_m[r], kin_s[r], theta_s[r], xhome_s[r]),
+            (op[r, :op_len[r]], env[r, :env_len[r]]),
             (mp[r, :mp_len[r]], mstate[r], sp[r, :sp_len[r]], sstate[r]),
             (rows_ms[r], ncs_ms[r], ip_ms[r, :ip_ms_len[r]], fp_ms[r, :fp_ms_len[r]],
              rows_sm[r], ncs_sm[r], ip_sm[r, :ip_sm_len[r]], fp_sm[r, :fp_sm_len[r]]),

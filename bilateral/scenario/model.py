@@ -25,6 +25,7 @@ from pydantic import (
 
 from ..specs import Matrix, Spec, Vector3, VectorOrScalar, finite, spd, vec3_or_scalar
 from ..channels import CHANNELS, ChannelSpec
+from ..interaction import ENVIRONMENTS, OPERATORS, EnvironmentSpec, OperatorSpec
 from ..errors import ParameterError, ScenarioError
 from .controllers import ControllersSpec, controllers_model
 from .dotted import set_dotted
@@ -172,6 +173,36 @@ class InteractionSpec(Spec):
 PLOTS = ("position", "error", "velocity", "force", "xy", "theta", "sliding", "storage")
 
 
+def validate_selected(v, handler, registry, base, field: str):
+    """Validate the table of a part selected by its ``kind`` (``[channel]``, ``[operator]``,
+    ``[environment]``) with the spec of the registered part that ``kind`` names."""
+    if isinstance(v, base) and type(v) is not base:
+        return v
+    if isinstance(v, base):
+        v = v.model_dump(by_alias=True, exclude_unset=True)
+    if not isinstance(v, dict):
+        return handler(v)
+    kind = v.get("kind", base.model_fields["kind"].default)
+    if not isinstance(kind, str) or kind not in registry:
+        try:
+            registry.get(kind)
+        except ParameterError as exc:
+            raise ValueError(f"kind: {str(exc).split(': ', 1)[1]}") from None
+    spec = registry.get(kind).spec
+    valid = [f.alias or n for n, f in spec.model_fields.items()]
+    for key in v:
+        if key not in valid:
+            close = difflib.get_close_matches(str(key), valid, n=1, cutoff=0.5)
+            hint = f" (did you mean '{field}.{close[0]}'?)" if close else ""
+            raise ValueError(f"{key}: unknown key for kind = {kind!r}{hint}; expected one "
+                             f"of {', '.join(valid)}")
+    return spec.model_validate(v)
+
+
+_SELECTED = {"channel": (CHANNELS, ChannelSpec), "operator": (OPERATORS, OperatorSpec),
+             "environment": (ENVIRONMENTS, EnvironmentSpec)}
+
+
 class Scenario(Spec):
     """A complete, validated simulation description (SI units throughout)."""
 
@@ -186,6 +217,9 @@ class Scenario(Spec):
     controllers: SerializeAsAny[ControllersSpec] = Field(default_factory=dict,
                                                           validate_default=True)
     channel: SerializeAsAny[ChannelSpec] = Field(default_factory=dict, validate_default=True)
+    operator: SerializeAsAny[OperatorSpec] = Field(default_factory=dict, validate_default=True)
+    environment: SerializeAsAny[EnvironmentSpec] = Field(default_factory=dict,
+                                                         validate_default=True)
     plots: list[Literal["position", "error", "velocity", "force", "xy", "theta", "sliding",
                         "storage"]] = ["position", "error", "velocity", "force"]
 
@@ -200,31 +234,12 @@ class Scenario(Spec):
             v = v.model_dump(by_alias=True, exclude_unset=True)
         return model.model_validate(v)
 
-    @field_validator("channel", mode="wrap")
+    @field_validator("channel", "operator", "environment", mode="wrap")
     @classmethod
-    def _channel(cls, v, handler):
-        # the [channel] table is validated by the spec of the channel its kind names
-        if isinstance(v, ChannelSpec) and type(v) is not ChannelSpec:
-            return v
-        if isinstance(v, ChannelSpec):
-            v = v.model_dump(by_alias=True, exclude_unset=True)
-        if not isinstance(v, dict):
-            return handler(v)
-        kind = v.get("kind", ChannelSpec.model_fields["kind"].default)
-        if not isinstance(kind, str) or kind not in CHANNELS:
-            try:
-                CHANNELS.get(kind)
-            except ParameterError as exc:
-                raise ValueError(f"kind: {str(exc).split(': ', 1)[1]}") from None
-        spec = CHANNELS.get(kind).spec
-        valid = [f.alias or n for n, f in spec.model_fields.items()]
-        for key in v:
-            if key not in valid:
-                close = difflib.get_close_matches(str(key), valid, n=1, cutoff=0.5)
-                hint = f" (did you mean 'channel.{close[0]}'?)" if close else ""
-                raise ValueError(f"{key}: unknown key for kind = {kind!r}{hint}; expected one "
-                                 f"of {', '.join(valid)}")
-        return spec.model_validate(v)
+    def _selected_part(cls, v, handler, info):
+        # the table is validated by the spec of the part its kind names
+        registry, base = _SELECTED[info.field_name]
+        return validate_selected(v, handler, registry, base, info.field_name)
 
     @field_validator("name")
     @classmethod

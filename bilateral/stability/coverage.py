@@ -32,6 +32,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..plants import build_arm
 from .items import plain
 from .table import fmt_number as num
 from .table import fmt_vector as vec
@@ -57,8 +58,6 @@ class Gap:
 
 
 def _masses(spec):
-    from ..simulate import build_arm
-
     return np.array(build_arm(spec).true.masses), np.array(spec.masses, dtype=float)
 
 

@@ -25,7 +25,10 @@ from bilateral.controllers.master_impedance import (
 from bilateral.controllers.slave_sliding_mode import (
     sliding_mode_step, sliding_mode_step_trig, switch_function)
 from bilateral.interaction import models
-from bilateral.loop import plant_rhs_into
+from bilateral.interaction import ENVIRONMENTS, OPERATORS
+from bilateral.loop import compiled_plant_rhs
+
+plant_rhs_into = compiled_plant_rhs(OPERATORS.get("paper"), ENVIRONMENTS.get("paper"))
 from bilateral.robots import planar3r_kernels as k
 from bilateral.robots import task_space_kernels as ts
 from bilateral.robots.planar3r import SINGULARITY_TOL
@@ -115,8 +118,18 @@ def test_singular_inverse_is_nan():
     assert det == 0.0 and all(math.isnan(v) for v in inv)
 
 
+def _packed_interaction(scenario=None):
+    from bilateral.plants import build_interaction
+
+    return build_interaction(scenario or bilateral.load_scenario("paper-fig4")).packed
+
+
 def test_interaction_forces_match_reference(arm):
-    p = arm.inter
+    from bilateral.interaction import paper
+
+    p = _packed_interaction()
+    sc = bilateral.load_scenario("paper-fig4")
+    op, env = paper.build_paper_operator(sc), paper.build_paper_environment(sc)
     for i, (q, qd, x, xd) in enumerate(_states(4, 50)):
         t = 0.37 * i
         ref, got = np.empty(3), np.empty(3)
@@ -128,6 +141,12 @@ def test_interaction_forces_match_reference(arm):
         models.environment_force_into(x, xd, p, got)
         assert np.array_equal(ref, got)
         assert models.environment_force_tuple(*x, *xd, p) == tuple(ref)
+        # the registered parts, with their own parameter arrays, give the same bits
+        ref_operator_force_into(t, x, xd, p, ref)
+        assert paper.paper_operator_force(paper.paper_drive(t, op), tuple(x), tuple(xd),
+                                          op) == tuple(ref)
+        ref_environment_force_into(x, xd, p, ref)
+        assert paper.paper_environment_force(t, tuple(x), tuple(xd), env) == tuple(ref)
 
 
 # ----------------------------------------------------------------------- controllers
@@ -210,9 +229,9 @@ def test_plant_rhs_matches_reference(arm):
         t = rng.uniform(0, 20)
         ref, got = np.empty(12), np.empty(12)
         ref_plant_rhs_into(t, y, tm, tsl, arm.kin_m, arm.theta_m, arm.xhome_m, arm.kin_s,
-                           arm.theta_s, arm.xhome_s, arm.inter, work, ref)
+                           arm.theta_s, arm.xhome_s, _packed_interaction(), work, ref)
         plant_rhs_into(t, y, tm, tsl, arm.kin_m, arm.theta_m, arm.xhome_m, arm.kin_s,
-                       arm.theta_s, arm.xhome_s, arm.inter, None, got)
+                       arm.theta_s, arm.xhome_s, arm.op_params, arm.env_params, got)
         assert np.array_equal(ref, got)
 
 
@@ -221,7 +240,8 @@ def _reference_trace(scenario):
     log = np.full((r.n_rows, N_COLUMNS), np.nan)
     rows, status, t_fail, y_last = ref_run_loop(
         r.n_steps, r.dt, r.substeps, r.log_every, r.max_speed, SINGULARITY_TOL, r.y0,
-        r.kin_m, r.theta_m, r.xhome_m, r.kin_s, r.theta_s, r.xhome_s, r.inter,
+        r.kin_m, r.theta_m, r.xhome_m, r.kin_s, r.theta_s, r.xhome_s,
+        _packed_interaction(scenario),
         0, r.master_params, r.master_state0.copy(), 0, r.slave_params,
         r.slave_state0.copy(), int(round(scenario.channel.delay / r.dt)), log)
     return log[:rows], status, t_fail, y_last
@@ -247,21 +267,25 @@ def test_diverging_variant_really_diverges():
 def test_each_pair_compiles_its_own_loop():
     # one specialisation per controller pair and channel, cached per process; no dispatch
     from bilateral.channels import CHANNELS
-    from bilateral.loop import compiled_loop
+    from bilateral.loop import Parts, compiled_loop
     from bilateral.loop.assembly import specialisation_name
 
     proposed, pp = controller_pair("proposed"), controller_pair("position-position")
     ideal, delay = CHANNELS.get("ideal"), CHANNELS.get("delay")
-    assert compiled_loop(proposed, ideal) is compiled_loop(proposed, ideal)
-    assert compiled_loop(proposed, ideal) is not compiled_loop(pp, ideal)
-    assert compiled_loop(proposed, ideal) is not compiled_loop(proposed, delay)
-    assert specialisation_name(proposed, ideal) == "run_loop__proposed__ideal"
-    assert specialisation_name(pp, delay) == "run_loop__position_position__delay"
+    op, env = OPERATORS.get("paper"), ENVIRONMENTS.get("paper")
+    a, b, c = Parts(proposed, ideal, op, env), Parts(pp, ideal, op, env), Parts(proposed, delay,
+                                                                              op, env)
+    assert compiled_loop(a) is compiled_loop(a)
+    assert compiled_loop(a) is not compiled_loop(b)
+    assert compiled_loop(a) is not compiled_loop(c)
+    assert specialisation_name(a) == "run_loop__proposed__ideal__paper__paper"
+    assert specialisation_name(c) == "run_loop__proposed__delay__paper__paper"
 
 
 def test_the_loop_template_refuses_to_run_uncompiled_for_a_pair():
     from bilateral.loop.run import run_loop
 
     r = pack_scenario(variant("fig4"))
-    with pytest.raises(ValueError, match="compile it for a (controller pair|channel)"):
+    with pytest.raises(ValueError, match="compile (it|them) for an? (controller pair|channel|"
+                                         "operator|environment)"):
         run_loop(*r.loop_args(np.empty((r.n_rows, N_COLUMNS))))

@@ -1,0 +1,120 @@
+"""Operator and environment registries: the forces on the master and from the slave's world.
+
+An **operator** acts on the master with ``f_h`` [N, N, N m]. Its record gives two compiled
+kernels (the loop evaluates ``drive`` once per distinct RK4 stage time and ``force`` at every
+stage):
+
+``drive(t, params) -> tuple``
+    the part of the operator that depends on time alone (the paper's ``alpha_0(t)``);
+``force(drive, x, xd, params) -> (f0, f1, f2)``
+    ``f_h`` for that drive at the master's task pose ``x`` (from home) and velocity ``xd``
+    (3-tuples).
+
+An **environment** is pushed by the slave with ``f_e`` [N, N, N m] (it pushes back with
+``-f_e``):
+
+``force(t, x, xd, params) -> (f0, f1, f2)``
+    ``f_e`` at time ``t`` [s] and the slave's task pose ``x`` and velocity ``xd``.
+
+``params`` is the float64 array the record's ``build(scenario)`` returns. Each record also has
+``name`` (the value of ``operator.kind`` / ``environment.kind``), ``summary``, ``spec`` (its
+table, a subclass of :class:`OperatorSpec` / :class:`EnvironmentSpec` whose ``kind`` defaults
+to its name) and ``docs``. The loop is compiled once per combination of parts.
+"""
+
+from __future__ import annotations
+
+import inspect
+from collections.abc import Callable
+from dataclasses import dataclass
+
+from ..errors import ParameterError, ParameterTypeError
+from ..registry import Registry
+from ..specs import Spec
+
+
+class OperatorSpec(Spec):
+    """Base of every operator's ``[operator]`` table."""
+
+    kind: str = "paper"
+
+
+class EnvironmentSpec(Spec):
+    """Base of every environment's ``[environment]`` table."""
+
+    kind: str = "paper"
+
+
+@dataclass(frozen=True)
+class Operator:
+    """One registered operator model (see the module doc)."""
+
+    name: str
+    summary: str
+    spec: type
+    build: Callable
+    drive: object
+    force: object
+    docs: str = ""
+    module: str = ""
+
+
+@dataclass(frozen=True)
+class Environment:
+    """One registered environment model (see the module doc)."""
+
+    name: str
+    summary: str
+    spec: type
+    build: Callable
+    force: object
+    docs: str = ""
+    module: str = ""
+
+
+OPERATORS: Registry[Operator] = Registry("operator", "operator.kind")
+ENVIRONMENTS: Registry[Environment] = Registry("environment", "environment.kind")
+
+
+def _check_kernel(kind: str, name: str, which: str, func, n: int) -> None:
+    py = getattr(func, "py_func", None)
+    if py is None:
+        raise ParameterTypeError(f"{kind} {name!r}: {which} must be a numba-compiled function "
+                                 f"(@njit), got {type(func).__name__}")
+    if len(inspect.signature(py).parameters) != n:
+        raise ParameterError(f"{kind} {name!r}: {which} must take {n} parameters")
+
+
+def _check_spec(kind: str, name: str, spec, base) -> None:
+    if not (isinstance(spec, type) and issubclass(spec, base)):
+        raise ParameterTypeError(f"{kind} {name!r}: spec must be a subclass of {base.__name__}")
+    if spec.model_fields["kind"].default != name:
+        raise ParameterError(f"{kind} {name!r}: its spec's kind must default to {name!r}")
+
+
+def register_operator(op: Operator, *, replace: bool = False) -> Operator:
+    """Register an operator model; returns it (errors as :func:`register_environment`)."""
+    if not isinstance(op, Operator):
+        raise ParameterTypeError(f"register_operator: expected an Operator, got "
+                                 f"{type(op).__name__}")
+    _check_kernel("operator", op.name, "drive", op.drive, 2)
+    _check_kernel("operator", op.name, "force", op.force, 4)
+    _check_spec("operator", op.name, op.spec, OperatorSpec)
+    return OPERATORS.register(op, replace=replace)
+
+
+def register_environment(env: Environment, *, replace: bool = False) -> Environment:
+    """Register an environment model; returns it.
+
+    Raises
+    ------
+    ParameterError, ParameterTypeError
+        A kernel not compiled or with the wrong number of parameters, a spec of the wrong
+        base class or whose ``kind`` default is not the name, a taken name.
+    """
+    if not isinstance(env, Environment):
+        raise ParameterTypeError(f"register_environment: expected an Environment, got "
+                                 f"{type(env).__name__}")
+    _check_kernel("environment", env.name, "force", env.force, 4)
+    _check_spec("environment", env.name, env.spec, EnvironmentSpec)
+    return ENVIRONMENTS.register(env, replace=replace)

@@ -6,31 +6,55 @@
 
 from __future__ import annotations
 
+from .channels import CHANNELS
 from .controllers import CONTROLLER_PAIRS, CONTROLLER_TABLES
+from .interaction import ENVIRONMENTS, OPERATORS
 
 REGISTRIES = {
     "controller pairs": CONTROLLER_PAIRS,
+    "channels": CHANNELS,
+    "operators": OPERATORS,
+    "environments": ENVIRONMENTS,
 }
-"""Kind of part -> registry (``controllers.kind`` names a controller pair)."""
+"""Kind of part -> registry."""
+
+SELECTORS = {
+    "controller pairs": "controllers.kind",
+    "channels": "channel.kind",
+    "operators": "operator.kind",
+    "environments": "environment.kind",
+}
+"""Kind of part -> the scenario key that selects one."""
 
 
 def _keys(spec) -> str:
-    return ", ".join(f.alias or n for n, f in spec.model_fields.items())
+    return ", ".join(f.alias or n for n, f in spec.model_fields.items() if n != "kind")
+
+
+def _pair_lines(pair) -> list[str]:
+    lines = []
+    for table, keys in pair.reads.items():
+        spec = CONTROLLER_TABLES.get(table).spec
+        shown = _keys(spec) if keys is None else ", ".join(keys)
+        lines.append(f"[controllers.{table}]: {shown}")
+    return lines
 
 
 def parts_text() -> str:
-    """Every registered part: its name, one line, the scenario keys that select and configure
-    it, and where it is documented."""
+    """Every registered part: its name, one line, the scenario keys that configure it, where
+    it is documented and, for a plug-in, the module that registered it."""
     lines = []
-    lines.append("Controller pairs (controllers.kind):")
-    for pair in CONTROLLER_PAIRS:
-        lines.append(f"  {pair.name:18s} {pair.summary}")
-        for table, keys in pair.reads.items():
-            spec = CONTROLLER_TABLES.get(table).spec
-            shown = _keys(spec) if keys is None else ", ".join(keys)
-            lines.append(f"  {'':18s}   [controllers.{table}]: {shown}")
-        if pair.docs:
-            lines.append(f"  {'':18s}   docs: {pair.docs}")
-        if pair.module and not pair.module.startswith("bilateral."):
-            lines.append(f"  {'':18s}   from: {pair.module}")
-    return "\n".join(lines) + "\n"
+    for kind, registry in REGISTRIES.items():
+        table = SELECTORS[kind].split(".")[0]
+        lines.append(f"{kind.capitalize()} ({SELECTORS[kind]}):")
+        for part in registry:
+            lines.append(f"  {part.name:18s} {part.summary}")
+            details = (_pair_lines(part) if kind == "controller pairs"
+                       else [f"[{table}]: {_keys(part.spec) or '(no keys of its own)'}"])
+            if part.docs:
+                details.append(f"docs: {part.docs}")
+            if part.module and not part.module.startswith("bilateral."):
+                details.append(f"from: {part.module}")
+            lines.extend(f"  {'':18s}   {d}" for d in details)
+        lines.append("")
+    return "\n".join(lines)

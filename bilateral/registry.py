@@ -77,6 +77,17 @@ class Registry(Generic[R]):
         """Registered names, in registration order."""
         return tuple(self._records)
 
+    def snapshot(self) -> tuple:
+        """The registry's state, for :meth:`restore` (tests that register parts of their own
+        put the registry back as it was)."""
+        return dict(self._records), self.version
+
+    def restore(self, state: tuple) -> None:
+        """Put back a state taken by :meth:`snapshot`."""
+        records, version = state
+        self._records = dict(records)
+        self.version = version
+
     def __contains__(self, name) -> bool:
         return name in self._records
 

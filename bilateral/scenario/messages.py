@@ -47,6 +47,8 @@ def format_error(err: dict, root: type[BaseModel]) -> str:
     if msg.startswith("Value error, "):
         msg = msg[len("Value error, "):]
         head = msg.split(": ", 1)[0]
+        if loc and head.startswith(f"{path}."):  # the check named the whole path itself
+            return msg
         model = model_for(loc, root) if loc else root
         if model is not None and " " not in head and head.split(".")[0] in model.model_fields:
             # a model-level check that names its own field, relative to the model

@@ -194,8 +194,8 @@ def validate_selected(v, handler, registry, base, field: str):
         if key not in valid:
             close = difflib.get_close_matches(str(key), valid, n=1, cutoff=0.5)
             hint = f" (did you mean '{field}.{close[0]}'?)" if close else ""
-            raise ValueError(f"{key}: unknown key for kind = {kind!r}{hint}; expected one "
-                             f"of {', '.join(valid)}")
+            raise ValueError(f"{field}.{key}: unknown key for kind = {kind!r}{hint}; "
+                             f"expected one of {', '.join(valid)}")
     return spec.model_validate(v)
 
 

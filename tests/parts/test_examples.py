@@ -124,3 +124,12 @@ def test_plugins_named_in_the_environment_are_loaded():
                          timeout=120)
     assert out.returncode == 0, out.stderr
     assert "sample-hold" in out.stdout and "from: bilateral_plugin_" in out.stdout
+
+
+def test_the_extending_docs_show_each_example_file_exactly():
+    # the worked examples in docs/extending.md are the files the tests above run
+    from pathlib import Path
+
+    doc = (Path(__file__).resolve().parents[2] / "docs" / "extending.md").read_text()
+    for path in EXAMPLES:
+        assert f"```python\n{path.read_text().rstrip()}\n```" in doc, path.name

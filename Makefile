@@ -6,7 +6,7 @@ STAMP := $(VENV)/.installed
 export NUMBA_CACHE_DIR ?= $(CURDIR)/.numba_cache
 export MPLBACKEND := Agg
 
-.PHONY: all venv demo test test-slow test-all bench docs clean
+.PHONY: all venv demo test test-slow test-all lint bench docs clean
 
 all: demo
 
@@ -31,6 +31,10 @@ test-slow: venv
 	$(BIN)/python -m pytest -q -m slow -n 2 || [ $$? -eq 5 ]
 
 test-all: test test-slow
+
+## The package's layering (import-linter contracts in pyproject.toml).
+lint: venv
+	$(BIN)/lint-imports
 
 ## Benchmarks; results go to docs/performance.md.
 bench: venv

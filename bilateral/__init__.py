@@ -8,12 +8,7 @@
 
 from . import _numba_cache  # noqa: F401  (first: sets numba's cache folder)
 
-from importlib.metadata import PackageNotFoundError, version  # noqa: E402
-
-try:
-    __version__ = version("bilateral-teleop")
-except PackageNotFoundError:  # pragma: no cover - running from a source tree
-    __version__ = "0.0.0+unknown"
+from .version import __version__  # noqa: E402
 
 from .errors import (  # noqa: E402
     BilateralError,

@@ -117,7 +117,7 @@ def provenance(scenario) -> dict:
     """Package, scenario and library versions that produced a result."""
     import numba
 
-    from . import __version__
+    from .version import __version__
 
     return {
         "version": __version__,

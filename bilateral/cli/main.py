@@ -48,7 +48,7 @@ def _plugin_args(argv: list[str]) -> list[str]:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    from .. import __version__
+    from ..version import __version__
 
     parser = _Parser(prog="bilateral", description="Simulate, analyse and compare bilateral "
                      "teleoperation controllers.")

@@ -112,6 +112,18 @@ def _integrate_tick(y, t, h, substeps, tau_m, tau_s, par, tr_m, L_m, jac_m, fh, 
 
 
 @njit(cache=True)
+def _buffers(chan):
+    """The controllers' input and output vectors, and each direction's ring buffer and integer
+    state, allocated once per run (unpacked once, before the ticks)."""
+    rows_ms, ncs_ms, ip_ms, fp_ms, rows_sm, ncs_sm, ip_sm, fp_sm = chan
+    return (np.empty(N_MASTER_IN), np.empty(N_MASTER_OUT), np.empty(N_SLAVE_IN),
+            np.empty(N_SLAVE_OUT),
+            np.empty((rows_sm, 6)),   # slave -> master: x_s, f_e
+            np.empty((rows_ms, 9)),   # master -> slave: x_m, xd_m, a_m
+            np.zeros(ncs_sm, dtype=np.int64), np.zeros(ncs_ms, dtype=np.int64))
+
+
+@njit(cache=True)
 def run_loop(grid, y0, plant, forces, ctrl, chan, log):
     """Run the closed loop for ``grid[0]`` ticks, writing rows into ``log``.
 
@@ -121,42 +133,30 @@ def run_loop(grid, y0, plant, forces, ctrl, chan, log):
     the last good plant state.
     """
     n_steps, dt, substeps, log_every, max_speed, sing_tol = grid
-    kin_m, theta_m, xhome_m, kin_s, theta_s, xhome_s = plant
     mp, mstate, sp, sstate = ctrl
     rows_ms, ncs_ms, ip_ms, fp_ms, rows_sm, ncs_sm, ip_sm, fp_sm = chan
     op, env = forces
-    par = (tuple3(kin_m), tuple6(theta_m), tuple3(xhome_m), tuple3(kin_s),
-           tuple6(theta_s), tuple3(xhome_s), op, env)
+    par = (tuple3(plant[0]), tuple6(plant[1]), tuple3(plant[2]), tuple3(plant[3]),
+           tuple6(plant[4]), tuple3(plant[5]), op, env)
     kin_mt, theta_mt, xhome_mt, kin_st, theta_st, xhome_st = par[0:6]
-    y = tuple12(y0)
-    y_prev = y
-    min_ = np.empty(N_MASTER_IN)
-    mout = np.empty(N_MASTER_OUT)
-    sin_ = np.empty(N_SLAVE_IN)
-    sout = np.empty(N_SLAVE_OUT)
-    buf_sm = np.empty((rows_sm, 6))   # slave -> master: x_s, f_e
-    buf_ms = np.empty((rows_ms, 9))   # master -> slave: x_m, xd_m, a_m
-    cs_sm = np.zeros(ncs_sm, dtype=np.int64)
-    cs_ms = np.zeros(ncs_ms, dtype=np.int64)
+    min_, mout, sin_, sout, buf_sm, buf_ms, cs_sm, cs_ms = _buffers(chan)
     flat = log.reshape(log.size)   # one row is N_COLUMNS consecutive values
     ncol = log.shape[1]
     h = dt / substeps
-    rows = 0
-    t_alpha = np.nan               # alpha_0 at the last time it was evaluated
-    alpha = (0.0, 0.0, 0.0)
-    next_log = 0                   # next tick to log: a multiple of log_every
+    y = y_prev = tuple12(y0)
+    rows = next_log = 0            # rows written; the next tick to log
+    t_alpha, alpha = np.nan, (0.0, 0.0, 0.0)   # the operator's drive, last evaluated at t_alpha
     # kinematics of the state at t_k (later computed right after each step, where the
     # divergence check reuses sin q2)
     tr_m, jac_m, xm, xdm = arm_task(y[0], y[1], y[2], y[3], y[4], y[5], kin_mt, xhome_mt)
     tr_s, jac_s, xs, xds = arm_task(y[6], y[7], y[8], y[9], y[10], y[11], kin_st, xhome_st)
     for k in range(n_steps):
         t = k * dt
-        # 1. measurements
+        # 1. measurements; RK4 stage 1's mass-matrix factors need only the measured angles:
+        # issued now, they execute under the controllers
         alpha, t_alpha = _alpha_at(t, t_alpha, alpha, op)
         fh = operator_force(alpha, xm, xdm, op)
         fe = environment_force(t, xs, xds, env)
-        # RK4 stage 1's mass-matrix factors need only the measured angles: issued now, they
-        # execute under the controllers
         L_m = mass_factor(theta_mt, tr_m)
         L_s = mass_factor(theta_st, tr_s)
         # 2. slave -> master through the channel
@@ -175,19 +175,18 @@ def run_loop(grid, y0, plant, forces, ctrl, chan, log):
         rd_ms = channel_receive(k, buf_ms, cs_ms, ip_ms, fp_ms)
         slave_inputs_into(sin_, xs, xds, y, fe, buf_ms, rd_ms)
         slave_step(t, sstate, sin_, sp, dt, sout, tr_s)
-        # joint torques held over the tick
-        tau_m = joint_torque(jac_m, (mout[0], mout[1], mout[2]))
+        tau_m = joint_torque(jac_m, (mout[0], mout[1], mout[2]))   # held over the tick
         tau_s = joint_torque(jac_s, (sout[0], sout[1], sout[2]))
         # 4. log (state at t_k and the commands applied over the tick)
         if logging:
             log_row(flat, base, t, y, xm, xs, xdm, xds, fh, fe, mout, sout)
             rows += 1
             next_log += log_every
-        # 5. integrate the plant
+        # 5. integrate the plant; the new state's kinematics are the next tick's measurement,
+        # and give sin q2 for the check
         y_prev = y
         y, t_alpha, alpha = _integrate_tick(y, t, h, substeps, tau_m, tau_s, par, tr_m, L_m,
                                             jac_m, fh, tr_s, L_s, jac_s, fe, t_alpha, alpha)
-        # kinematics of the new state: the next tick's measurement, and sin q2 for the check
         tr_m, jac_m, xm, xdm = arm_task(y[0], y[1], y[2], y[3], y[4], y[5], kin_mt, xhome_mt)
         tr_s, jac_s, xs, xds = arm_task(y[6], y[7], y[8], y[9], y[10], y[11], kin_st,
                                         xhome_st)

@@ -19,12 +19,17 @@ from collections.abc import Iterable
 import numba
 import numpy as np
 
-from .controllers.layout import N_MASTER_STATE, N_SLAVE_STATE
+from .controllers.layout import (
+    N_MASTER_IN, N_MASTER_OUT, N_MASTER_STATE, N_SLAVE_IN, N_SLAVE_OUT, N_SLAVE_STATE)
 from .channels import CHANNELS
+from .errors import ParameterError, SimulationInterrupted
 from .controllers import CONTROLLER_PAIRS
 from .interaction import ENVIRONMENTS, OPERATORS
 from .loop import compiled_batch
+from .interrupts import catch_interrupt
 from .loop.assembly import Parts
+from .loop.spans import STATUS_INTERRUPTED, span_ticks
+from .loop.status import STATUS_OK
 from .robots.planar3r import SINGULARITY_TOL
 from .scenario import Scenario, load_scenario
 from .simulate import PackedRun, make_trace, pack_scenario
@@ -66,52 +71,76 @@ def _stack_direction(runs: list[PackedRun], d: int) -> tuple:
             np.array([r.chan[d].int_state for r in runs], dtype=np.int64), ip, ip_len, fp, fp_len)
 
 
-def _run_group(parts: tuple[str, str, str, str], runs: list[PackedRun], log, starts, ends, rows, status,
-               t_fail, y_last, index) -> None:
-    """Run the packed ``runs`` of one controller pair and channel in one compiled call; their
-    logs go to
-    ``log[starts[j]:ends[j]]`` and their results to ``rows[index[j]]``, ... ."""
+def _stack_work(runs: list[PackedRun]) -> tuple:
+    """Every run's loop buffers (:func:`~bilateral.loop.run.work_buffers`), stacked with room
+    for the largest."""
     n = len(runs)
-    mp, mp_len = _stack_ragged([r.master_params for r in runs])
-    sp, sp_len = _stack_ragged([r.slave_params for r in runs])
-    mstate = np.array([r.master_state0 for r in runs], dtype=float).reshape(n, N_MASTER_STATE)
-    sstate = np.array([r.slave_state0 for r in runs], dtype=float).reshape(n, N_SLAVE_STATE)
-    n_steps = _stack(runs, "n_steps", np.int64)
-    order = np.argsort(-n_steps, kind="stable").astype(np.int64)
-    # the group's logs are contiguous only if its runs are; give the kernel one buffer per
-    # group and copy back (a no-op view when the whole batch is one group)
-    n_rows = ends - starts
-    g_start = np.zeros(n + 1, dtype=np.int64)
-    np.cumsum(n_rows, out=g_start[1:])
-    whole = n == len(rows)
-    g_log = log if whole else np.empty((int(g_start[-1]), log.shape[1]))
-    g_rows = np.zeros(n, dtype=np.int64)
-    g_status = np.zeros(n, dtype=np.int64)
-    g_fail = np.full(n, np.nan)
-    g_last = np.empty((n, y_last.shape[1]))
-    grid = (n_steps, _stack(runs, "dt"), _stack(runs, "substeps", np.int64),
-            _stack(runs, "log_every", np.int64), _stack(runs, "max_speed"), SINGULARITY_TOL)
-    plant = (_stack(runs, "kin_m"), _stack(runs, "theta_m"), _stack(runs, "xhome_m"),
-             _stack(runs, "kin_s"), _stack(runs, "theta_s"), _stack(runs, "xhome_s"))
-    kernel = compiled_batch(Parts(CONTROLLER_PAIRS.get(parts[0]), CHANNELS.get(parts[1]),
-                                  OPERATORS.get(parts[2]), ENVIRONMENTS.get(parts[3])))
-    op, op_len = _stack_ragged([r.op_params for r in runs])
-    env, env_len = _stack_ragged([r.env_params for r in runs])
-    chan = _stack_direction(runs, 0) + _stack_direction(runs, 1)
-    # chunks of one run: a free thread takes the next run (dynamic load balancing)
-    with numba.parallel_chunksize(1):
-        kernel(order, grid, _stack(runs, "y0"), plant, (op, op_len, env, env_len), mp, mp_len,
-               mstate, sp, sp_len, sstate, chan, g_log,
-               g_start, g_rows, g_status, g_fail, g_last)
-    for j, i in enumerate(index):
-        if not whole:
-            log[starts[j]:ends[j]] = g_log[g_start[j]:g_start[j + 1]]
-        rows[i], status[i], t_fail[i] = g_rows[j], g_status[j], g_fail[j]
-        y_last[i] = g_last[j]
+    ms_rows = max(r.chan[0].rows for r in runs)
+    sm_rows = max(r.chan[1].rows for r in runs)
+    return (np.empty((n, N_MASTER_IN)), np.empty((n, N_MASTER_OUT)), np.empty((n, N_SLAVE_IN)),
+            np.empty((n, N_SLAVE_OUT)), np.empty((n, sm_rows, 6)), np.empty((n, ms_rows, 9)),
+            np.zeros((n, max(r.chan[1].int_state for r in runs)), dtype=np.int64),
+            np.zeros((n, max(r.chan[0].int_state for r in runs)), dtype=np.int64))
+
+
+class _Group:
+    """The runs of one combination of parts, stacked for the batch kernel, advanced span by
+    span; logs into one buffer of its own (copied back unless the group is the whole batch)."""
+
+    def __init__(self, parts: tuple[str, str, str, str], runs: list[PackedRun], log, starts,
+                 ends, whole: bool):
+        n = len(runs)
+        self.runs, self.starts, self.ends, self.whole = runs, starts, ends, whole
+        self.n_steps = _stack(runs, "n_steps", np.int64)
+        self.order = np.argsort(-self.n_steps, kind="stable").astype(np.int64)
+        self.start = np.zeros(n + 1, dtype=np.int64)
+        np.cumsum(ends - starts, out=self.start[1:])
+        self.log = log if whole else np.empty((int(self.start[-1]), log.shape[1]))
+        self.rows = np.zeros(n, dtype=np.int64)
+        self.status = np.zeros(n, dtype=np.int64)
+        self.t_fail = np.full(n, np.nan)
+        self.y = _stack(runs, "y0")
+        mp, mp_len = _stack_ragged([r.master_params for r in runs])
+        sp, sp_len = _stack_ragged([r.slave_params for r in runs])
+        mstate = np.array([r.master_state0 for r in runs], dtype=float).reshape(n, N_MASTER_STATE)
+        sstate = np.array([r.slave_state0 for r in runs], dtype=float).reshape(n, N_SLAVE_STATE)
+        op, op_len = _stack_ragged([r.op_params for r in runs])
+        env, env_len = _stack_ragged([r.env_params for r in runs])
+        grid = (self.n_steps, _stack(runs, "dt"), _stack(runs, "substeps", np.int64),
+                _stack(runs, "log_every", np.int64), _stack(runs, "max_speed"), SINGULARITY_TOL)
+        plant = (_stack(runs, "kin_m"), _stack(runs, "theta_m"), _stack(runs, "xhome_m"),
+                 _stack(runs, "kin_s"), _stack(runs, "theta_s"), _stack(runs, "xhome_s"))
+        chan = _stack_direction(runs, 0) + _stack_direction(runs, 1)
+        self.kernel = compiled_batch(Parts(CONTROLLER_PAIRS.get(parts[0]), CHANNELS.get(parts[1]),
+                                           OPERATORS.get(parts[2]), ENVIRONMENTS.get(parts[3])))
+        self.fixed = (grid, plant, (op, op_len, env, env_len), mp, mp_len, mstate, sp, sp_len,
+                      sstate, chan)
+        self.work = _stack_work(runs)
+
+    def advance(self, span: tuple[int, int]) -> None:
+        """Every run still going, over ticks ``span``."""
+        grid, plant, forces, mp, mp_len, mstate, sp, sp_len, sstate, chan = self.fixed
+        # chunks of one run: a free thread takes the next run (dynamic load balancing)
+        with numba.parallel_chunksize(1):
+            self.kernel(self.order, grid, self.y, plant, forces, mp, mp_len, mstate, sp, sp_len,
+                        sstate, chan, self.log, self.start, span, self.work, self.rows,
+                        self.status, self.t_fail)
+
+    def store(self, log, rows, status, t_fail, y_last, index, reached: int) -> None:
+        """Copy the group's results to the batch's arrays at ``index``; runs still going at
+        tick ``reached`` are marked interrupted there."""
+        for j, i in enumerate(index):
+            if not self.whole:
+                log[self.starts[j]:self.ends[j]] = self.log[self.start[j]:self.start[j + 1]]
+            rows[i], status[i], t_fail[i] = self.rows[j], self.status[j], self.t_fail[j]
+            if status[i] == STATUS_OK and reached < self.n_steps[j]:
+                status[i] = STATUS_INTERRUPTED
+                t_fail[i] = reached * self.runs[j].dt
+            y_last[i] = self.y[j]
 
 
 def simulate_batch(scenarios: Iterable, workers: int | None = None, *,
-                   raise_on_divergence: bool = False) -> list[Trace]:
+                   raise_on_divergence: bool = False, progress=None) -> list[Trace]:
     """Simulate many scenarios in one compiled call, spread over ``workers`` threads.
 
     Parameters
@@ -125,6 +154,8 @@ def simulate_batch(scenarios: Iterable, workers: int | None = None, *,
     raise_on_divergence : bool
         Raise :class:`~bilateral.errors.SimulationDiverged` for the first run (in input order)
         that diverged, instead of returning its trace marked ``status = "diverged"``.
+    progress : callable, optional
+        ``progress(ticks_done, ticks_total)`` over the longest run, about four times a second.
 
     Returns
     -------
@@ -139,8 +170,10 @@ def simulate_batch(scenarios: Iterable, workers: int | None = None, *,
     ------
     ParameterError
         ``workers`` is not an integer >= 1.
+    SimulationInterrupted
+        Ctrl-C while it ran: it stops within about a second; the exception's ``traces`` hold
+        every run, finished ones as they ended and the others marked ``"interrupted"``.
     """
-    from .errors import ParameterError
 
     scenarios = [s if isinstance(s, Scenario) else load_scenario(s) for s in scenarios]
     if workers is None:
@@ -163,30 +196,49 @@ def simulate_batch(scenarios: Iterable, workers: int | None = None, *,
     t_fail = np.full(n, np.nan)
     y_last = np.empty((n, runs[0].y0.shape[0]))
     groups = {}
-    for i, r in enumerate(runs):  # one compiled call per combination of parts
+    for i, r in enumerate(runs):  # one compiled kernel per combination of parts
         groups.setdefault((r.pair, r.channel, r.operator, r.environment), []).append(i)
+    built = [(np.asarray(members, dtype=np.int64),
+              _Group(parts, [runs[i] for i in members], log, log_start[members],
+                     log_start[np.asarray(members) + 1], len(members) == n))
+             for parts, members in groups.items()]
+    # spans of ticks common to every run, sized so that a span takes about a quarter of a
+    # second; between spans an interrupt is noticed and progress reported
+    longest = int(n_steps.max())
+    step = span_ticks(max(r.substeps for r in runs), n, workers)
     threads = numba.get_num_threads()
     t0 = time.perf_counter()
+    k = 0
     try:
         numba.set_num_threads(workers)
-        for parts, members in groups.items():
-            _run_group(parts, [runs[i] for i in members], log, log_start[members],
-                       log_start[np.asarray(members) + 1], rows, status, t_fail, y_last,
-                       np.asarray(members, dtype=np.int64))
+        with catch_interrupt() as flag:
+            while k < longest and not flag.raised:
+                stop = min(longest, k + step)
+                for _, group in built:
+                    group.advance((k, stop))
+                k = stop
+                if progress is not None:
+                    progress(k, longest)
     finally:
         numba.set_num_threads(threads)
+    for index, group in built:
+        group.store(log, rows, status, t_fail, y_last, index, k)
     wall = time.perf_counter() - t0
     # ticks each run executed (a diverged run stopped at t_fail)
-    ticks = np.where(status == 0, n_steps,
+    ticks = np.where(status == STATUS_OK, n_steps,
                      np.rint(np.nan_to_num(t_fail) / _stack(runs, "dt")).astype(np.int64))
     total = max(int(ticks.sum()), 1)
     traces = [make_trace(scenarios[i], log[log_start[i]:log_start[i + 1]], int(rows[i]),
                          int(status[i]), float(t_fail[i]), y_last[i].copy(),
                          wall * workers * int(ticks[i]) / total)
               for i in range(n)]
+    if k < longest:
+        done = sum(t.status != "interrupted" for t in traces)
+        raise SimulationInterrupted(f"batch interrupted at t = {k * min(r.dt for r in runs):.6g} "
+                                    f"s: {done} of {n} runs had finished", traces=traces)
     if raise_on_divergence:
         for i, trace in enumerate(traces):
-            if trace.status != "ok":
+            if trace.status == "diverged":
                 make_trace(scenarios[i], log[log_start[i]:log_start[i + 1]], int(rows[i]),
                            int(status[i]), float(t_fail[i]), y_last[i].copy(),
                            trace.wall_time_s, raise_on_divergence=True)

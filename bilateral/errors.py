@@ -54,3 +54,26 @@ class SimulationDiverged(BilateralError, RuntimeError):
 
 class MissingDependencyError(BilateralError, ImportError):
     """An optional library that a function needs is not installed; the message says which."""
+
+
+class SimulationInterrupted(KeyboardInterrupt):
+    """The user interrupted a simulation (Ctrl-C); it stopped between two spans of ticks.
+
+    A ``KeyboardInterrupt``, so code that handles interrupts handles it; it carries what was
+    computed.
+
+    Attributes
+    ----------
+    trace : bilateral.Trace or None
+        The rows logged before the interrupt, marked ``status = "interrupted"`` (single runs).
+    traces : list of bilateral.Trace
+        Every run of a batch: finished ones as they ended, the others marked interrupted.
+    time : float
+        Simulated time reached [s] (a single run).
+    """
+
+    def __init__(self, message: str, trace=None, traces=None, time: float = float("nan")):
+        super().__init__(message)
+        self.trace = trace
+        self.traces = list(traces or ([] if trace is None else [trace]))
+        self.time = time

@@ -9,10 +9,12 @@ import numpy as np
 
 from .channels import ChannelSetup, build_channel
 from .controllers.build import build_controllers
-from .errors import SimulationDiverged
+from .errors import SimulationDiverged, SimulationInterrupted
+from .interrupts import catch_interrupt
 from .interaction import ENVIRONMENTS, OPERATORS
 from .loop import STATUS_MESSAGES, STATUS_OK
 from .loop.assembly import loop_for
+from .loop.spans import STATUS_INTERRUPTED, run_in_spans
 from .plants import Arms, build_arm, build_interaction, initial_joint_state
 from .robots.planar3r import SINGULARITY_TOL
 from .scenario import Scenario, load_scenario
@@ -108,9 +110,13 @@ def pack_scenario(scenario: Scenario) -> PackedRun:
 
 def make_trace(scenario: Scenario, log: np.ndarray, rows: int, status: int, t_fail: float,
                y_last: np.ndarray, wall: float, *, raise_on_divergence: bool = False) -> Trace:
-    """The :class:`Trace` of a finished loop (``status`` a ``STATUS_*`` code of the loop)."""
+    """The :class:`Trace` of a finished loop (``status`` a ``STATUS_*`` code of the loop, or
+    :data:`~bilateral.loop.spans.STATUS_INTERRUPTED`, whose ``t_fail`` is the time reached)."""
     if status == STATUS_OK:
         return Trace(log, "ok", "", float("nan"), y_last, scenario, wall)
+    if status == STATUS_INTERRUPTED:
+        return Trace(log[:rows], "interrupted", f"interrupted by the user at t = {t_fail:.6g} s",
+                     float(t_fail), y_last, scenario, wall)
     cause = STATUS_MESSAGES[status]
     trace = Trace(log[:rows], "diverged", cause, float(t_fail), y_last, scenario, wall)
     if raise_on_divergence:
@@ -121,7 +127,7 @@ def make_trace(scenario: Scenario, log: np.ndarray, rows: int, status: int, t_fa
     return trace
 
 
-def simulate(scenario, *, raise_on_divergence: bool = False) -> Trace:
+def simulate(scenario, *, raise_on_divergence: bool = False, progress=None) -> Trace:
     """Simulate a scenario (a :class:`Scenario`, a built-in name or a TOML path).
 
     Parameters
@@ -131,11 +137,19 @@ def simulate(scenario, *, raise_on_divergence: bool = False) -> Trace:
     raise_on_divergence : bool
         Raise :class:`SimulationDiverged` (carrying the partial trace) instead of returning a
         trace marked ``status = "diverged"``.
+    progress : callable, optional
+        ``progress(ticks_done, ticks_total)``, called about four times a second.
 
     Returns
     -------
     Trace
         One row per logged control tick (every ``simulation.log_every`` ticks).
+
+    Raises
+    ------
+    SimulationInterrupted
+        Ctrl-C (SIGINT) while it ran: it stops within about a second, and the exception
+        carries the rows computed so far (``trace``, marked ``status = "interrupted"``).
     """
     if not isinstance(scenario, Scenario):
         scenario = load_scenario(scenario)
@@ -144,7 +158,13 @@ def simulate(scenario, *, raise_on_divergence: bool = False) -> Trace:
     log = np.empty((run.n_rows, N_COLUMNS))
     run_loop = loop_for(scenario)
     t0 = time.perf_counter()
-    rows, status, t_fail, y_last = run_loop(*run.loop_args(log))
+    with catch_interrupt() as flag:
+        rows, status, t_fail, y_last = run_in_spans(run_loop, run, log, flag=flag,
+                                                    progress=progress)
     wall = time.perf_counter() - t0
-    return make_trace(scenario, log, rows, status, t_fail, y_last, wall,
-                      raise_on_divergence=raise_on_divergence)
+    trace = make_trace(scenario, log, rows, status, t_fail, y_last, wall,
+                       raise_on_divergence=raise_on_divergence)
+    if status == STATUS_INTERRUPTED:
+        raise SimulationInterrupted(f"simulation interrupted at t = {t_fail:.6g} s; "
+                                    f"{trace.n_rows} rows kept", trace=trace, time=t_fail)
+    return trace

@@ -53,6 +53,8 @@ def build_parser() -> argparse.ArgumentParser:
     parser = _Parser(prog="bilateral", description="Simulate, analyse and compare bilateral "
                      "teleoperation controllers.")
     parser.add_argument("--version", action="version", version=f"bilateral {__version__}")
+    parser.add_argument("--quiet", action="store_true",
+                        help="no progress lines (they appear only on a terminal anyway)")
     parser.add_argument("--plugin", action="append", default=[], metavar="FILE_OR_MODULE",
                         help="import a plug-in that registers parts (a .py file or a module "
                              "name; repeatable; also $BILATERAL_PLUGINS and installed "
@@ -87,6 +89,9 @@ def main(argv: list[str] | None = None) -> int:
     if not getattr(args, "func", None):
         parser.print_help()
         return EXIT_BAD_INPUT
+    from . import progress
+
+    progress.QUIET = bool(getattr(args, "quiet", False))
     try:
         return int(args.func(args))
     except SimulationDiverged as exc:

@@ -27,7 +27,8 @@ def register(sub) -> None:
 
 
 def run(args) -> int:
-    from ..errors import ScenarioError
+    from ..errors import ScenarioError, SimulationInterrupted
+    from .progress import Progress
     from ..run_outputs import write_run
     from ..scenario import load_scenario
     from ..simulate import simulate
@@ -45,7 +46,15 @@ def run(args) -> int:
     from ..results import prepare_out_dir
 
     prepare_out_dir(out, scenario, force=args.force)  # refuse early, before simulating
-    trace = simulate(scenario)
+    try:
+        with Progress(scenario.name) as progress:
+            trace = simulate(scenario, progress=progress)
+    except SimulationInterrupted as exc:
+        # keep what was computed, marked interrupted (no figures: stop at once)
+        write_run(out, exc.trace, figures=False, force=True, formats=formats)
+        print(f"bilateral: interrupted at t = {exc.time:.6g} s; the {exc.trace.n_rows} rows "
+              f"computed are in {out} (metrics.json: status interrupted)", file=sys.stderr)
+        return 130
     metrics = write_run(out, trace, figures=not args.no_figures, force=True, formats=formats)
     if trace.status != "ok":
         print(f"bilateral: simulation failed at t = {trace.t_fail:.6g} s: {trace.cause}; "

@@ -112,9 +112,10 @@ def _integrate_tick(y, t, h, substeps, tau_m, tau_s, par, tr_m, L_m, jac_m, fh, 
 
 
 @njit(cache=True)
-def _buffers(chan):
+def work_buffers(chan):
     """The controllers' input and output vectors, and each direction's ring buffer and integer
-    state, allocated once per run (unpacked once, before the ticks)."""
+    state: the loop's state besides the plant and the controllers', allocated once per run and
+    kept from one span of ticks to the next."""
     rows_ms, ncs_ms, ip_ms, fp_ms, rows_sm, ncs_sm, ip_sm, fp_sm = chan
     return (np.empty(N_MASTER_IN), np.empty(N_MASTER_OUT), np.empty(N_SLAVE_IN),
             np.empty(N_SLAVE_OUT),
@@ -124,13 +125,15 @@ def _buffers(chan):
 
 
 @njit(cache=True)
-def run_loop(grid, y0, plant, forces, ctrl, chan, log):
-    """Run the closed loop for ``grid[0]`` ticks, writing rows into ``log``.
+def run_loop(grid, y0, plant, forces, ctrl, chan, log, span, work):
+    """Run the closed loop over ticks ``span = (k_start, k_stop)``, writing rows into ``log``.
 
-    ``log`` (C-contiguous) has at least ``ceil(n_steps / log_every)`` rows; rows that are not
-    reached (the run stopped early) are left untouched. Returns ``(rows, status, t_fail,
-    y_last)``: rows written, a ``STATUS_*`` code, the time of the failure [s] (NaN if none) and
-    the last good plant state.
+    ``y0`` is the plant state at tick ``k_start``; ``work`` (:func:`work_buffers`) and the
+    controller states carry over from the span before, so consecutive spans give the bits of
+    one call over all of them. ``log`` (C-contiguous) has at least ``ceil(n_steps /
+    log_every)`` rows; rows that are not reached are left untouched. Returns ``(rows, status,
+    t_fail, y)``: rows written since tick 0, a ``STATUS_*`` code, the time of the failure [s]
+    (NaN if none) and the plant state at ``k_stop`` (the last good one after a failure).
     """
     n_steps, dt, substeps, log_every, max_speed, sing_tol = grid
     mp, mstate, sp, sstate = ctrl
@@ -139,18 +142,19 @@ def run_loop(grid, y0, plant, forces, ctrl, chan, log):
     par = (tuple3(plant[0]), tuple6(plant[1]), tuple3(plant[2]), tuple3(plant[3]),
            tuple6(plant[4]), tuple3(plant[5]), op, env)
     kin_mt, theta_mt, xhome_mt, kin_st, theta_st, xhome_st = par[0:6]
-    min_, mout, sin_, sout, buf_sm, buf_ms, cs_sm, cs_ms = _buffers(chan)
+    min_, mout, sin_, sout, buf_sm, buf_ms, cs_sm, cs_ms = work
     flat = log.reshape(log.size)   # one row is N_COLUMNS consecutive values
     ncol = log.shape[1]
     h = dt / substeps
     y = y_prev = tuple12(y0)
-    rows = next_log = 0            # rows written; the next tick to log
+    rows = (span[0] + log_every - 1) // log_every   # rows written before the span
+    next_log = rows * log_every    # the next tick to log
     t_alpha, alpha = np.nan, (0.0, 0.0, 0.0)   # the operator's drive, last evaluated at t_alpha
     # kinematics of the state at t_k (later computed right after each step, where the
     # divergence check reuses sin q2)
     tr_m, jac_m, xm, xdm = arm_task(y[0], y[1], y[2], y[3], y[4], y[5], kin_mt, xhome_mt)
     tr_s, jac_s, xs, xds = arm_task(y[6], y[7], y[8], y[9], y[10], y[11], kin_st, xhome_st)
-    for k in range(n_steps):
+    for k in range(span[0], span[1]):
         t = k * dt
         # 1. measurements; RK4 stage 1's mass-matrix factors need only the measured angles:
         # issued now, they execute under the controllers
@@ -197,36 +201,43 @@ def run_loop(grid, y0, plant, forces, ctrl, chan, log):
 
 
 @njit(cache=True, parallel=True)
-def run_batch(order, grid, y0, plant, forces, mp, mp_len, mstate, sp, sp_len, sstate,
-              chan, log, log_start, rows_out, status_out, t_fail_out, y_last_out):
-    """Run many closed loops of one controller pair in one call, over numba's threads.
+def run_batch(order, grid, y, plant, forces, mp, mp_len, mstate, sp, sp_len, sstate, chan, log,
+              log_start, span, work, rows_out, status_out, t_fail_out):
+    """Advance many closed loops of one combination of parts over ticks ``span`` in one call,
+    over numba's threads.
 
-    Run ``r`` has the scalars ``grid[i][r]`` and the rows ``y0[r]``, ``plant[i][r]``, ... of
-    the 2-D arrays (``mp[r, :mp_len[r]]``: controller parameters of varying length); it logs
-    into ``log[log_start[r]:log_start[r + 1]]`` and its controller states ``mstate[r]``,
-    ``sstate[r]`` are updated in place. Runs start in the order ``order`` (longest first: with
-    a chunk size of 1, see :func:`bilateral.simulate_batch`, each thread takes the next run
-    when it is free, which balances the load). Writes ``rows_out``, ``status_out``,
-    ``t_fail_out``, ``y_last_out``. ``chan`` holds, per direction, ``rows``, ``ncs`` (one
-    value per run), ``ip``, its lengths, ``fp``, its lengths.
+    Run ``r`` has the scalars ``grid[i][r]`` and the rows ``y[r]``, ``plant[i][r]``, ... of the
+    2-D arrays (``mp[r, :mp_len[r]]``: controller parameters of varying length); it logs into
+    ``log[log_start[r]:log_start[r + 1]]``; its state ``y[r]``, controller states ``mstate[r]``,
+    ``sstate[r]`` and buffers ``work[i][r]`` are updated in place. A run that has stopped
+    (``status_out[r] != 0``) or ended before the span is skipped. Runs start in the order
+    ``order`` (longest first: with a chunk size of 1, see :func:`bilateral.simulate_batch`,
+    each thread takes the next run when it is free). ``chan`` holds, per direction, ``rows``,
+    ``ncs`` (one value per run), ``ip``, its lengths, ``fp``, its lengths.
     """
     n_steps, dt, substeps, log_every, max_speed, sing_tol = grid
     kin_m, theta_m, xhome_m, kin_s, theta_s, xhome_s = plant
     op, op_len, env, env_len = forces
     rows_ms, ncs_ms, ip_ms, ip_ms_len, fp_ms, fp_ms_len = chan[0:6]
     rows_sm, ncs_sm, ip_sm, ip_sm_len, fp_sm, fp_sm_len = chan[6:12]
+    min_, mout, sin_, sout, buf_sm, buf_ms, cs_sm, cs_ms = work
     for j in prange(order.shape[0]):
         r = order[j]
-        rows, status, t_fail, y_last = run_loop(
-            (n_steps[r], dt[r], substeps[r], log_every[r], max_speed[r], sing_tol), y0[r],
+        stop = min(span[1], n_steps[r])
+        if status_out[r] != 0 or span[0] >= stop:
+            continue
+        rows, status, t_fail, y_r = run_loop(
+            (n_steps[r], dt[r], substeps[r], log_every[r], max_speed[r], sing_tol), y[r],
             (kin_m[r], theta_m[r], xhome_m[r], kin_s[r], theta_s[r], xhome_s[r]),
             (op[r, :op_len[r]], env[r, :env_len[r]]),
             (mp[r, :mp_len[r]], mstate[r], sp[r, :sp_len[r]], sstate[r]),
             (rows_ms[r], ncs_ms[r], ip_ms[r, :ip_ms_len[r]], fp_ms[r, :fp_ms_len[r]],
              rows_sm[r], ncs_sm[r], ip_sm[r, :ip_sm_len[r]], fp_sm[r, :fp_sm_len[r]]),
-            log[log_start[r]:log_start[r + 1]])
+            log[log_start[r]:log_start[r + 1]], (span[0], stop),
+            (min_[r], mout[r], sin_[r], sout[r], buf_sm[r, :rows_sm[r]], buf_ms[r, :rows_ms[r]],
+             cs_sm[r, :ncs_sm[r]], cs_ms[r, :ncs_ms[r]]))
         rows_out[r] = rows
         status_out[r] = status
         t_fail_out[r] = t_fail
-        for i in range(y_last.shape[0]):
-            y_last_out[r, i] = y_last[i]
+        for i in range(y_r.shape[0]):
+            y[r, i] = y_r[i]

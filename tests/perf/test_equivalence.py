@@ -285,7 +285,10 @@ def test_each_pair_compiles_its_own_loop():
 def test_the_loop_template_refuses_to_run_uncompiled_for_a_pair():
     from bilateral.loop.run import run_loop
 
+    from bilateral.loop.run import work_buffers
+
     r = pack_scenario(variant("fig4"))
+    args = r.loop_args(np.empty((r.n_rows, N_COLUMNS)))
     with pytest.raises(ValueError, match="compile (it|them) for an? (controller pair|channel|"
                                          "operator|environment)"):
-        run_loop(*r.loop_args(np.empty((r.n_rows, N_COLUMNS))))
+        run_loop(*args, (0, r.n_steps), work_buffers(args[5]))

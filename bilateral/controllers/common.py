@@ -1,18 +1,26 @@
-"""Pieces shared by the baseline controller pairs (model-based, position-position,
-position-force, four-channel).
+"""Pieces shared by the controller pairs: parameter groups and their validated values, the
+received-position differentiator's state, and compiled helpers.
+
+Parameter groups that several pairs' layouts (each module's ``PARAMS``, a
+:class:`~.layout.Layout`) contain, with the values :meth:`~.layout.Layout.pack` takes:
+
+- :data:`IMPEDANCE_GROUPS` (``M_d``, ``B_d``, ``K_d``, ``M_d_inv``), from
+  :func:`impedance_values`;
+- :data:`MODEL_GROUPS` (``theta``, ``lengths``: the nominal model), from :func:`model_values`.
 
 Compiled helpers (no Python objects, fixed-size scratch only):
 
-- :func:`mv` -- row ``i`` of a packed 3x3 matrix times a 3-vector;
+- :func:`mv` -- row ``i`` of a packed 3x3 matrix times a 3-vector (:mod:`.vectors`);
 - :func:`model_wrench_into` -- the nominal model's task-space inverse dynamics
   ``Mhat_x(q) a + Chat_x(q, qd) v = Y_x(q, qd, v, a) theta`` [N, N, N m];
 - :func:`compensated_wrench_into` -- a task wrench ``u`` turned into the arm command under one of
   :data:`COMPENSATIONS`;
 - :func:`received_derivatives_into` -- backward-difference velocity and acceleration of a
   position received over the channel (the slave-to-master packet carries only ``x_s`` and
-  ``f_e``, so a master that needs ``xd_s`` or ``xdd_s`` differentiates ``x_s``).
-
-Python helpers pack validated parameters into the flat float64 arrays the compiled steps read.
+  ``f_e``, so a master that needs ``xd_s`` or ``xdd_s`` differentiates ``x_s``), in the master
+  state's slots :data:`RECEIVED`;
+- :func:`model_of` -- the nominal model packed in a parameter vector;
+- :func:`differences_into` -- a position and a velocity error.
 """
 
 from __future__ import annotations
@@ -26,6 +34,15 @@ from ..errors import ParameterError
 from ..robots.planar3r_kernels import N_THETA
 from ..robots.task_space_kernels import task_regressor_into
 from ..validation import as_array, as_choice, as_matrix3
+from .layout import MASTER_STATE_LAYOUT, N_MASTER_STATE, with_layouts
+from .vectors import mv
+
+__all__ = [
+    "COMPENSATIONS", "IMPEDANCE_GROUPS", "MODEL_GROUPS", "RECEIVED", "compensated_wrench_into",
+    "compensation_code", "differences_into", "impedance_values", "master_state_with_model",
+    "model_of", "model_values", "model_wrench_into", "mv", "nonnegative_diagonal",
+    "received_derivatives_into",
+]
 
 Compensation = Literal["none", "coriolis", "inverse-dynamics"]
 """The scenario's choices of :data:`COMPENSATIONS`."""
@@ -44,30 +61,54 @@ COMPENSATIONS = ("none", "coriolis", "inverse-dynamics")
     ``M_x^-1``).
 """
 
-# the master-state slots of the received-position differentiator (see layout.N_MASTER_STATE)
-RX_OFFSET = 9
-"""``state[9:12]`` previous received ``x_s``, ``[12:15]`` previous velocity estimate,
-``[15]`` 0 before the first tick, 1 after."""
+IMPEDANCE_GROUPS = (
+    ("M_d", 9, "target inertia M_d, 3x3 row-major [kg] (rotational axis [kg m^2])"),
+    ("B_d", 9, "target damping B_d, 3x3 row-major [N s/m] (rotational axis [N m s/rad])"),
+    ("K_d", 9, "target stiffness K_d, 3x3 row-major [N/m] (rotational axis [N m/rad])"),
+    ("M_d_inv", 9, "M_d^-1, 3x3 row-major [1/kg]"),
+)
+"""A target impedance ``M_d xdd + B_d xd + K_d x``, as parameter groups."""
+
+MODEL_GROUPS = (
+    ("theta", N_THETA, "the nominal model's base parameters theta [kg m^2]"),
+    ("lengths", 3, "the nominal model's link lengths [m]"),
+)
+"""The nominal model of an arm (for :func:`model_wrench_into`), as parameter groups."""
+
+RECEIVED = MASTER_STATE_LAYOUT.sub("own", "received-position differentiator", (
+    ("x", 3, "previous received x_s [m, m, rad]"),
+    ("v", 3, "previous velocity estimate of x_s [m/s, m/s, rad/s]"),
+    ("started", 1, "0 before the first tick, 1 after [-]"),
+))
+"""The master-state slots of :func:`received_derivatives_into` (in the state's ``own`` group)."""
+
+_RX_X, _RX_V, _RX_STARTED = RECEIVED.offset["x"], RECEIVED.offset["v"], RECEIVED.offset["started"]
 
 
-# ------------------------------------------------------------------ packing (Python)
+# ------------------------------------------------------------------ values (Python)
 
-def pack_matrix(p: np.ndarray, off: int, name: str, value, *, spd: bool = True) -> np.ndarray:
-    """Write a validated 3x3 matrix (scalar, diagonal of 3 or 3x3) row-major at ``p[off:off+9]``."""
-    mat = as_matrix3(name, value, spd=spd)
-    p[off:off + 9] = mat.ravel()
-    return mat
+def impedance_values(M_d, B_d, K_d) -> dict[str, np.ndarray]:
+    """The :data:`IMPEDANCE_GROUPS` of validated targets (each scalar, diagonal of 3 or 3x3,
+    symmetric positive definite), ``M_d^-1`` included."""
+    md = as_matrix3("M_d", M_d, spd=True)
+    return {"M_d": md, "B_d": as_matrix3("B_d", B_d, spd=True),
+            "K_d": as_matrix3("K_d", K_d, spd=True), "M_d_inv": np.linalg.inv(md)}
 
 
-def pack_nonnegative_diagonal(p: np.ndarray, off: int, name: str, value) -> np.ndarray:
-    """Write ``diag(value)`` (scalar or 3 values, each >= 0) row-major at ``p[off:off+9]``."""
+def model_values(theta, lengths) -> dict[str, np.ndarray]:
+    """The :data:`MODEL_GROUPS` of a nominal model (base parameters [kg m^2], link lengths
+    [m])."""
+    return {"theta": as_array("theta", theta, (N_THETA,)),
+            "lengths": as_array("lengths", lengths, (3,))}
+
+
+def nonnegative_diagonal(name: str, value) -> np.ndarray:
+    """``diag(value)`` (scalar or 3 values, each >= 0), shape (3, 3)."""
     arr = np.asarray(value, dtype=object)
     vec = as_array(name, value, ()) * np.ones(3) if arr.ndim == 0 else as_array(name, value, (3,))
     if np.any(vec < 0):
         raise ParameterError(f"{name}: expected values >= 0, got {vec.tolist()}")
-    mat = np.diag(vec)
-    p[off:off + 9] = mat.ravel()
-    return mat
+    return np.diag(vec)
 
 
 def compensation_code(value) -> int:
@@ -75,35 +116,22 @@ def compensation_code(value) -> int:
     return COMPENSATIONS.index(as_choice("compensation", value, COMPENSATIONS))
 
 
-def pack_model(p: np.ndarray, off_theta: int, off_kin: int, theta, lengths) -> None:
-    """Write the nominal model (base parameters [kg m^2], link lengths [m])."""
-    p[off_theta:off_theta + N_THETA] = as_array("theta", theta, (N_THETA,))
-    p[off_kin:off_kin + 3] = as_array("lengths", lengths, (3,))
-
-
 def master_state_with_model(theta, x0=None, xs0=None, xds0=None) -> np.ndarray:
-    """Master state at ``t = 0`` for a baseline: ``[0:6]`` the fixed nominal ``theta`` (logged as
-    ``theta_*``), ``[6:9]`` ``x_m`` (logged as ``xr_*``), the differentiator slots at rest."""
-    from .layout import N_MASTER_STATE
-
+    """Master state at ``t = 0`` for a baseline: ``theta`` the fixed nominal parameters
+    [kg m^2] (logged as ``theta_*``), ``xr`` ``x0`` [m] (logged as ``xr_*``), the
+    differentiator's slots (:data:`RECEIVED`) at ``xs0`` [m], ``xds0`` [m/s]."""
     s = np.zeros(N_MASTER_STATE)
-    s[0:N_THETA] = as_array("theta", theta, (N_THETA,))
+    s[MASTER_STATE_LAYOUT.slice("theta")] = as_array("theta", theta, (N_THETA,))
     if x0 is not None:
-        s[6:9] = as_array("x0", x0, (3,))
+        s[MASTER_STATE_LAYOUT.slice("xr")] = as_array("x0", x0, (3,))
     if xs0 is not None:
-        s[RX_OFFSET:RX_OFFSET + 3] = as_array("xs0", xs0, (3,))
+        s[RECEIVED.slice("x")] = as_array("xs0", xs0, (3,))
     if xds0 is not None:
-        s[RX_OFFSET + 3:RX_OFFSET + 6] = as_array("xds0", xds0, (3,))
+        s[RECEIVED.slice("v")] = as_array("xds0", xds0, (3,))
     return s
 
 
 # ------------------------------------------------------------------ compiled
-
-@njit(cache=True)
-def mv(p, off, x, i):
-    """Row ``i`` of the row-major 3x3 matrix ``p[off:off+9]`` times ``x``."""
-    return p[off + 3 * i] * x[0] + p[off + 3 * i + 1] * x[1] + p[off + 3 * i + 2] * x[2]
-
 
 @njit(cache=True)
 def model_wrench_into(q, qd, v, a, theta, kin, out):
@@ -168,18 +196,35 @@ def received_derivatives_into(state, x, dt, vel, acc):
 
     ``vel = (x_k - x_{k-1}) / dt`` [m/s] (the velocity half a tick ago) and
     ``acc = (vel_k - vel_{k-1}) / dt`` [m/s^2] (the acceleration about one tick ago). On the
-    first tick the stored initial velocity is returned and ``acc = 0``. Updates
-    ``state[RX_OFFSET:RX_OFFSET + 7]``.
+    first tick the stored initial velocity is returned and ``acc = 0``. Updates the master
+    state's :data:`RECEIVED` slots.
     """
-    o = RX_OFFSET
-    first = state[o + 6] == 0.0
+    first = state[_RX_STARTED] == 0.0
     for i in range(3):
         if first:
-            vel[i] = state[o + 3 + i]
+            vel[i] = state[_RX_V + i]
             acc[i] = 0.0
         else:
-            vel[i] = (x[i] - state[o + i]) / dt
-            acc[i] = (vel[i] - state[o + 3 + i]) / dt
-        state[o + i] = x[i]
-        state[o + 3 + i] = vel[i]
-    state[o + 6] = 1.0
+            vel[i] = (x[i] - state[_RX_X + i]) / dt
+            acc[i] = (vel[i] - state[_RX_V + i]) / dt
+        state[_RX_X + i] = x[i]
+        state[_RX_V + i] = vel[i]
+    state[_RX_STARTED] = 1.0
+
+
+@njit(cache=True, inline="always")
+def model_of(p, off_theta, off_kin):
+    """``(theta, lengths)``, views of a nominal model packed in ``p`` as :data:`MODEL_GROUPS`
+    at offsets ``off_theta``, ``off_kin`` (the arguments of :func:`model_wrench_into`)."""
+    return p[off_theta:off_theta + N_THETA], p[off_kin:off_kin + 3]
+
+
+@njit(cache=True, inline="always")
+def differences_into(a, b, ad, bd, e, ed):
+    """``e = a - b`` and ``ed = ad - bd`` (3-vectors): a position and a velocity error."""
+    for i in range(3):
+        e[i] = a[i] - b[i]
+        ed[i] = ad[i] - bd[i]
+
+
+__doc__ = with_layouts(__doc__, RECEIVED)

@@ -49,6 +49,10 @@ side (the plants of the paper's scenarios are heavier than the model).
 (logged as ``am``): the ``C_1`` acceleration part and the ``C_3`` force channel together, in
 acceleration units. With ``c5 = -1`` (``C_3 = 0``, the three-channel transparent variant) it is
 ``a_m`` itself.
+
+**Layouts.** Master and slave pack their parameters alike, by :data:`PARAMS` (listed below,
+generated from its declaration). The master's state holds the nominal ``theta`` (logged only),
+``x_r = x_m`` and the differentiator's slots (:data:`~.common.RECEIVED`); the slave's is unused.
 """
 
 from __future__ import annotations
@@ -68,22 +72,36 @@ from .registry import (
 )
 
 from ..errors import ParameterError
-from ..validation import as_array
+from ..validation import as_array, as_matrix3
 from .common import (
-    master_state_with_model,
-    model_wrench_into,
-    mv,
-    pack_matrix,
-    pack_model,
-    received_derivatives_into,
+    MODEL_GROUPS, differences_into, master_state_with_model, model_of, model_values,
+    model_wrench_into, mv, received_derivatives_into,
+)
+from .layout import N_SLAVE_STATE, Layout, with_layouts
+from .vectors import (
+    ZERO3, add3, master_input_views, mv3, scale3, slave_input_views, sub3, write_master,
+    write_slave,
 )
 
-# packed layout, master and slave alike (K, B: the side's local controller C_m or C_s)
-_K, _B, _MN, _MNI = 0, 9, 18, 27
-_C5, _C6 = 36, 37
-_THETA = 38
-_KIN = 44
-N_PARAMS = 47
+PARAMS = Layout("four-channel parameters, master and slave alike", (
+    ("K", 9, "the side's local stiffness K_m or K_s, 3x3 row-major [N/m] (rotational axis "
+             "[N m/rad])"),
+    ("B", 9, "the side's local damping B_m or B_s, 3x3 row-major [N s/m] (rotational axis "
+             "[N m s/rad])"),
+    ("M_n", 9, "apparent inertia M_n of both linearised arms, 3x3 row-major [kg]"),
+    ("M_n_inv", 9, "M_n^-1, 3x3 row-major [1/kg]"),
+    ("c5", 1, "local force feedback C_5 of the slave, on f_e [-]"),
+    ("c6", 1, "local force feedback C_6 of the master, on f_h [-]"),
+    *MODEL_GROUPS,
+))
+"""The packed parameters of either side (``master_packed``, ``slave_packed`` of
+:class:`FourChannel`)."""
+
+_P = PARAMS.offset
+_K, _B, _MN, _MNI = _P["K"], _P["B"], _P["M_n"], _P["M_n_inv"]
+_C5, _C6 = _P["c5"], _P["c6"]
+_THETA, _KIN = _P["theta"], _P["lengths"]
+N_PARAMS = PARAMS.size
 
 
 @dataclass(frozen=True)
@@ -137,14 +155,11 @@ class FourChannel:
         for side, K, B, theta, lengths in (
                 ("master", self.K_m, self.B_m, self.theta_m, self.lengths_m),
                 ("slave", self.K_s, self.B_s, self.theta_s, self.lengths_s)):
-            p = np.zeros(N_PARAMS)
-            pack_matrix(p, _K, "K_m" if side == "master" else "K_s", K)
-            pack_matrix(p, _B, "B_m" if side == "master" else "B_s", B)
-            mn = pack_matrix(p, _MN, "M_n", self.M_n)
-            p[_MNI:_MNI + 9] = np.linalg.inv(mn).ravel()
-            p[_C5] = c5
-            p[_C6] = c6
-            pack_model(p, _THETA, _KIN, theta, lengths)
+            K = as_matrix3("K_m" if side == "master" else "K_s", K, spd=True)
+            B = as_matrix3("B_m" if side == "master" else "B_s", B, spd=True)
+            mn = as_matrix3("M_n", self.M_n, spd=True)
+            p = PARAMS.pack(K=K, B=B, M_n=mn, M_n_inv=np.linalg.inv(mn), c5=c5, c6=c6,
+                            **model_values(theta, lengths))
             object.__setattr__(self, f"{side}_packed", p)
 
     def master_initial_state(self, x0, xs0, xds0) -> np.ndarray:
@@ -154,23 +169,15 @@ class FourChannel:
 
     def slave_initial_state(self) -> np.ndarray:
         """Slave state at ``t = 0`` (unused): zeros."""
-        from .layout import N_SLAVE_STATE
-
         return np.zeros(N_SLAVE_STATE)
 
 
 @njit(cache=True)
 def four_channel_master_step(t, state, inputs, p, dt, out, meas):
     """One tick of the four-channel master: writes ``f_m`` and the packet's acceleration
-    ``a_m + M_n^-1 (1 + c5) f_h`` into ``out``. ``state[9:16]``: the differentiator of the
-    received ``x_s``."""
-    x = inputs[0:3]
-    xd = inputs[3:6]
-    q = inputs[6:9]
-    qd = inputs[9:12]
-    fh = inputs[12:15]
-    xs = inputs[15:18]
-    fe = inputs[18:21]
+    ``a_m + M_n^-1 (1 + c5) f_h`` into ``out``. The state's :data:`~.common.RECEIVED` slots:
+    the differentiator of the received ``x_s``."""
+    x, xd, q, qd, fh, xs, fe = master_input_views(inputs)
     vs = np.empty(3)
     acs = np.empty(3)
     w = np.empty(3)
@@ -181,48 +188,34 @@ def four_channel_master_step(t, state, inputs, p, dt, out, meas):
     received_derivatives_into(state, xs, dt, vs, acs)
     g6 = 1.0 + p[_C6]
     g3 = 1.0 + p[_C5]
-    for i in range(3):
-        e[i] = xs[i] - x[i]
-        ed[i] = vs[i] - xd[i]
+    differences_into(xs, x, vs, xd, e, ed)
     for i in range(3):
         w[i] = mv(p, _B, ed, i) + mv(p, _K, e, i) + g6 * (fh[i] - fe[i])
     for i in range(3):
         a[i] = acs[i] + mv(p, _MNI, w, i)
-    model_wrench_into(q, qd, xd, a, p[_THETA:_THETA + 6], p[_KIN:_KIN + 3], f)
-    for i in range(3):
-        out[i] = f[i] - fh[i]
-        out[3 + i] = a[i] + g3 * mv(p, _MNI, fh, i)
-        state[6 + i] = x[i]
+    theta, kin = model_of(p, _THETA, _KIN)
+    model_wrench_into(q, qd, xd, a, theta, kin, f)
+    write_master(out, state, sub3(f, fh), add3(a, scale3(g3, mv3(p, _MNI, fh))), x)
 
 
 @njit(cache=True)
 def four_channel_slave_step(t, state, inputs, p, dt, out, meas):
     """One tick of the four-channel slave: writes ``f_s`` and ``S = 0`` into ``out``."""
-    xs = inputs[0:3]
-    xds = inputs[3:6]
-    q = inputs[6:9]
-    qd = inputs[9:12]
-    fe = inputs[12:15]
-    xm = inputs[15:18]
-    xdm = inputs[18:21]
-    am = inputs[21:24]
+    xs, xds, q, qd, fe, xm, xdm, am = slave_input_views(inputs)
     e = np.empty(3)
     ed = np.empty(3)
     w = np.empty(3)
     a = np.empty(3)
     f = np.empty(3)
     g3 = 1.0 + p[_C5]
-    for i in range(3):
-        e[i] = xm[i] - xs[i]
-        ed[i] = xdm[i] - xds[i]
+    differences_into(xm, xs, xdm, xds, e, ed)
     for i in range(3):
         w[i] = mv(p, _B, ed, i) + mv(p, _K, e, i) - g3 * fe[i]
     for i in range(3):
         a[i] = am[i] + mv(p, _MNI, w, i)
-    model_wrench_into(q, qd, xds, a, p[_THETA:_THETA + 6], p[_KIN:_KIN + 3], f)
-    for i in range(3):
-        out[i] = f[i] + fe[i]
-        out[3 + i] = 0.0
+    theta, kin = model_of(p, _THETA, _KIN)
+    model_wrench_into(q, qd, xds, a, theta, kin, f)
+    write_slave(out, add3(f, fe), ZERO3)
 
 
 # ------------------------------------------------------------------ registration
@@ -286,3 +279,6 @@ FOUR_CHANNEL = register_controller_pair(ControllerPair(
     docs="docs/baselines.md",
     module=__name__,
 ))
+
+
+__doc__ = with_layouts(__doc__, PARAMS)

@@ -28,6 +28,10 @@ Commanded acceleration (eq. 3) and control (eq. 4)::
 
 Optionally ``theta_hat`` is projected onto the box ``[theta_min, theta_max]`` after each update.
 The laws are integrated by forward Euler at the control rate.
+
+The packed parameters are laid out by :data:`PARAMS`, the controller's part of the master state
+(besides ``theta`` = ``theta_hat`` and ``xr`` = ``x_r`` of :mod:`.layout`) by :data:`STATE`;
+both are listed below, generated from their declarations.
 """
 
 from __future__ import annotations
@@ -42,20 +46,46 @@ from typing import Literal, Union
 from ..specs import Matrix, Spec, finite, spd
 
 from ..errors import ParameterError
-from ..robots.planar3r_kernels import N_THETA, arm_trig
-from ..robots.task_space_kernels import task_regressor_trig
+from ..robots.planar3r_kernels import N_THETA
 from ..validation import as_array, as_choice, as_matrix3
+from .common import IMPEDANCE_GROUPS, impedance_values
+from .layout import (
+    MASTER_IN_Q, MASTER_STATE_LAYOUT, MASTER_STATE_THETA, MASTER_STATE_XR, N_MASTER_STATE, Layout,
+    with_layouts,
+)
+from .vectors import (
+    add3, arm_trig3, dot6, euler3, master_input_values, mv3, put3, regressor3, regressor_dot,
+    regressor_t_dot, sub3, vec3, vec6, write_master,
+)
 
 ADAPTATIONS = ("off", "paper", "reference")
 
-# packed layout
-_MD, _BD, _KD, _MDI = 0, 9, 18, 27
-_MODE, _PROJ = 36, 37
-_GI = 38
-_LAM, _LR, _KDD = 74, 83, 92
-_TMIN, _TMAX = 101, 107
-_KIN = 113
-N_PARAMS = 116
+PARAMS = Layout("master impedance parameters", (
+    *IMPEDANCE_GROUPS,
+    ("adaptation", 1, "index of the law in ADAPTATIONS [-] (0 off, 1 paper, 2 reference)"),
+    ("projection", 1, "1 to keep theta_hat in [theta_min, theta_max], 0 not to [-]"),
+    ("gamma_inv", N_THETA * N_THETA, "Gamma^-1, 6x6 row-major (the inverse adaptation gain)"),
+    ("lam", 9, "lambda of r_m = xd_m + lambda x_m, 3x3 row-major [1/s]"),
+    ("lambda_r", 9, "Lambda_r of the reference law, 3x3 row-major [1/s]"),
+    ("k_d", 9, "K_D of the reference law, 3x3 row-major [N s/m]"),
+    ("theta_min", N_THETA, "lower bound of the projection box [kg m^2]"),
+    ("theta_max", N_THETA, "upper bound of the projection box [kg m^2]"),
+    ("lengths", 3, "link lengths of the Jacobian [m]"),
+))
+"""The master's packed parameters (:attr:`MasterImpedance.packed`)."""
+
+STATE = MASTER_STATE_LAYOUT.sub("own", "master impedance state (its own part)", (
+    ("xdr", 3, "reference velocity xd_r [m/s, m/s, rad/s] (reference law; xd_m otherwise)"),
+))
+"""The master impedance's own slots of the master state."""
+
+_P = PARAMS.offset
+_MD, _BD, _KD, _MDI = _P["M_d"], _P["B_d"], _P["K_d"], _P["M_d_inv"]
+_MODE, _PROJ, _GI = _P["adaptation"], _P["projection"], _P["gamma_inv"]
+_LAM, _LR, _KDD = _P["lam"], _P["lambda_r"], _P["k_d"]
+_TMIN, _TMAX, _KIN = _P["theta_min"], _P["theta_max"], _P["lengths"]
+N_PARAMS = PARAMS.size
+_XDR = STATE.offset["xdr"]
 
 
 def _gamma_matrix(value) -> np.ndarray:
@@ -119,18 +149,12 @@ class MasterImpedance:
     packed: np.ndarray = field(init=False, repr=False, compare=False)
 
     def __post_init__(self):
-        p = np.zeros(N_PARAMS)
-        md = as_matrix3("M_d", self.M_d, spd=True)
-        p[_MD:_MD + 9] = md.ravel()
-        p[_BD:_BD + 9] = as_matrix3("B_d", self.B_d, spd=True).ravel()
-        p[_KD:_KD + 9] = as_matrix3("K_d", self.K_d, spd=True).ravel()
-        p[_MDI:_MDI + 9] = np.linalg.inv(md).ravel()
-        p[_MODE] = ADAPTATIONS.index(as_choice("adaptation", self.adaptation, ADAPTATIONS))
-        p[_PROJ] = 1.0 if bool(self.projection) else 0.0
-        p[_GI:_GI + 36] = np.linalg.inv(_gamma_matrix(self.gamma)).ravel()
-        p[_LAM:_LAM + 9] = as_matrix3("lambda", self.lam, spd=True).ravel()
-        p[_LR:_LR + 9] = as_matrix3("lambda_r", self.lambda_r, spd=True).ravel()
-        p[_KDD:_KDD + 9] = as_matrix3("k_d", self.k_d, spd=True).ravel()
+        values = impedance_values(self.M_d, self.B_d, self.K_d)
+        adaptation = ADAPTATIONS.index(as_choice("adaptation", self.adaptation, ADAPTATIONS))
+        gamma_inv = np.linalg.inv(_gamma_matrix(self.gamma))
+        lam = as_matrix3("lambda", self.lam, spd=True)
+        lambda_r = as_matrix3("lambda_r", self.lambda_r, spd=True)
+        k_d = as_matrix3("k_d", self.k_d, spd=True)
         theta0 = as_array("theta0", self.theta0, (N_THETA,))
         lo = 0.1 * theta0 if self.theta_min is None else as_array("theta_min", self.theta_min,
                                                                   (N_THETA,))
@@ -139,24 +163,18 @@ class MasterImpedance:
         if np.any(lo > hi):
             raise ParameterError(f"theta_min: expected theta_min <= theta_max, got "
                                  f"{lo.tolist()} and {hi.tolist()}")
-        p[_TMIN:_TMIN + 6] = lo
-        p[_TMAX:_TMAX + 6] = hi
-        p[_KIN:_KIN + 3] = as_array("lengths", self.lengths, (3,))
+        p = PARAMS.pack(**values, adaptation=adaptation,
+                        projection=1.0 if bool(self.projection) else 0.0, gamma_inv=gamma_inv,
+                        lam=lam, lambda_r=lambda_r, k_d=k_d, theta_min=lo, theta_max=hi,
+                        lengths=as_array("lengths", self.lengths, (3,)))
         object.__setattr__(self, "packed", p)
 
     def initial_state(self, x0) -> np.ndarray:
         """Controller state at ``t = 0``: ``theta_hat = theta0``, ``x_r = x0``, ``xd_r = 0``."""
-        from .layout import N_MASTER_STATE
-
         s = np.zeros(N_MASTER_STATE)
-        s[0:6] = as_array("theta0", self.theta0, (N_THETA,))
-        s[6:9] = x0
+        s[MASTER_STATE_LAYOUT.slice("theta")] = as_array("theta0", self.theta0, (N_THETA,))
+        s[MASTER_STATE_LAYOUT.slice("xr")] = x0
         return s
-
-
-@njit(cache=True, inline="always")
-def _mv(p, off, x, i):
-    return p[off + 3 * i] * x[0] + p[off + 3 * i + 1] * x[1] + p[off + 3 * i + 2] * x[2]
 
 
 @njit(cache=True, inline="always")
@@ -165,116 +183,60 @@ def impedance_acceleration(p, xd, x_rel, force):
 
     ``xd``, ``x_rel``, ``force`` are arrays or 3-tuples; allocates nothing.
     """
-    t0 = force[0] - _mv(p, _BD, xd, 0) - _mv(p, _KD, x_rel, 0)
-    t1 = force[1] - _mv(p, _BD, xd, 1) - _mv(p, _KD, x_rel, 1)
-    t2 = force[2] - _mv(p, _BD, xd, 2) - _mv(p, _KD, x_rel, 2)
-    tmp = (t0, t1, t2)
-    return _mv(p, _MDI, tmp, 0), _mv(p, _MDI, tmp, 1), _mv(p, _MDI, tmp, 2)
+    return mv3(p, _MDI, sub3(sub3(force, mv3(p, _BD, xd)), mv3(p, _KD, x_rel)))
 
 
 @njit(cache=True)
 def impedance_acceleration_into(p, xd, x_rel, force, out):
     """``out = M_d^-1 (force - B_d xd - K_d x_rel)`` with the packed master parameters."""
-    a0, a1, a2 = impedance_acceleration(p, xd, x_rel, force)
-    out[0] = a0
-    out[1] = a1
-    out[2] = a2
-
-
-@njit(cache=True, inline="always")
-def _vec3(a, off):
-    return a[off], a[off + 1], a[off + 2]
-
-
-@njit(cache=True, inline="always")
-def _y_dot(Y, t):
-    """``Y @ t`` for an 18-tuple ``Y`` (shape (3, 6), row-major) and a 6-vector ``t``."""
-    return (Y[0] * t[0] + Y[1] * t[1] + Y[2] * t[2] + Y[3] * t[3] + Y[4] * t[4] + Y[5] * t[5],
-            Y[6] * t[0] + Y[7] * t[1] + Y[8] * t[2] + Y[9] * t[3] + Y[10] * t[4]
-            + Y[11] * t[5],
-            Y[12] * t[0] + Y[13] * t[1] + Y[14] * t[2] + Y[15] * t[3] + Y[16] * t[4]
-            + Y[17] * t[5])
-
-
-@njit(cache=True, inline="always")
-def _dot6(p, off, g):
-    """``p[off:off + 6] @ g`` for a 6-tuple ``g``."""
-    return (p[off] * g[0] + p[off + 1] * g[1] + p[off + 2] * g[2] + p[off + 3] * g[3]
-            + p[off + 4] * g[4] + p[off + 5] * g[5])
+    put3(out, 0, impedance_acceleration(p, xd, x_rel, force))
 
 
 @njit(cache=True)
 def master_impedance_step(t, state, inputs, p, dt, out):
-    """One control tick of the master: writes ``f_m``, ``a_m`` into ``out``, updates ``state``.
-
-    ``state``: ``[0:6] theta_hat``, ``[6:9] x_r`` [m], ``[9:12] xd_r`` [m/s].
-    Allocation-free: every intermediate is a float or a tuple.
-    """
+    """One control tick of the master: writes ``f_m``, ``a_m`` into ``out``, updates ``state``
+    (``theta_hat``, ``x_r`` and :data:`STATE`). Allocation-free: every intermediate is a float
+    or a tuple."""
     master_impedance_step_trig(t, state, inputs, p, dt, out,
-                               arm_trig(inputs[6], inputs[7], inputs[8]))
+                               arm_trig3(vec3(inputs, MASTER_IN_Q)))
 
 
 @njit(cache=True)
 def master_impedance_step_trig(t, state, inputs, p, dt, out, trig):
     """:func:`master_impedance_step` given ``trig = arm_trig(q_m)`` (the simulator has it from
     its measurement); bit-identical."""
-    x = _vec3(inputs, 0)
-    xd = _vec3(inputs, 3)
-    qd = _vec3(inputs, 9)
-    fh = _vec3(inputs, 12)
-    xs = _vec3(inputs, 15)
-    fe = _vec3(inputs, 18)
-    kin = _vec3(p, _KIN)
+    x, xd, _, qd, fh, xs, fe = master_input_values(inputs)
+    kin = vec3(p, _KIN)
     mode = int(p[_MODE])
-    theta = (state[0], state[1], state[2], state[3], state[4], state[5])
-    xr = _vec3(state, 6)
-    xdr = _vec3(state, 9)
-    force = (fh[0] - fe[0], fh[1] - fe[1], fh[2] - fe[2])
+    theta = vec6(state, MASTER_STATE_THETA)
+    xr = vec3(state, MASTER_STATE_XR)
+    xdr = vec3(state, _XDR)
+    force = sub3(fh, fe)
     if mode == 2:
-        rel = (xr[0] - xs[0], xr[1] - xs[1], xr[2] - xs[2])
-        xddr = impedance_acceleration(p, xdr, rel, force)
-        e = (x[0] - xr[0], x[1] - xr[1], x[2] - xr[2])
-        ed = (xd[0] - xdr[0], xd[1] - xdr[1], xd[2] - xdr[2])
-        v = (xdr[0] - _mv(p, _LR, e, 0), xdr[1] - _mv(p, _LR, e, 1),
-             xdr[2] - _mv(p, _LR, e, 2))
-        a = (xddr[0] - _mv(p, _LR, ed, 0), xddr[1] - _mv(p, _LR, ed, 1),
-             xddr[2] - _mv(p, _LR, ed, 2))
-        Y = task_regressor_trig(trig, qd[0], qd[1], qd[2], v[0], v[1], v[2], a[0], a[1], a[2],
-                                kin)
-        drive = (xd[0] - v[0], xd[1] - v[1], xd[2] - v[2])
-        yt = _y_dot(Y, theta)
-        f = (yt[0] - _mv(p, _KDD, drive, 0) - fh[0], yt[1] - _mv(p, _KDD, drive, 1) - fh[1],
-             yt[2] - _mv(p, _KDD, drive, 2) - fh[2])
+        xddr = impedance_acceleration(p, xdr, sub3(xr, xs), force)
+        v = sub3(xdr, mv3(p, _LR, sub3(x, xr)))
+        a = sub3(xddr, mv3(p, _LR, sub3(xd, xdr)))
+        Y = regressor3(trig, qd, v, a, kin)
+        drive = sub3(xd, v)
+        f = sub3(sub3(regressor_dot(Y, theta), mv3(p, _KDD, drive)), fh)
         # reference model: semi-implicit Euler
-        nxdr = (xdr[0] + dt * xddr[0], xdr[1] + dt * xddr[1], xdr[2] + dt * xddr[2])
-        nxr = (xr[0] + dt * nxdr[0], xr[1] + dt * nxdr[1], xr[2] + dt * nxdr[2])
+        nxdr = euler3(xdr, dt, xddr)
+        nxr = euler3(xr, dt, nxdr)
     else:
-        rel = (x[0] - xs[0], x[1] - xs[1], x[2] - xs[2])
-        a = impedance_acceleration(p, xd, rel, force)
-        Y = task_regressor_trig(trig, qd[0], qd[1], qd[2], xd[0], xd[1], xd[2], a[0], a[1],
-                                a[2], kin)
-        yt = _y_dot(Y, theta)
-        f = (yt[0] - fh[0], yt[1] - fh[1], yt[2] - fh[2])
-        drive = (xd[0] + _mv(p, _LAM, x, 0), xd[1] + _mv(p, _LAM, x, 1),
-                 xd[2] + _mv(p, _LAM, x, 2))
+        a = impedance_acceleration(p, xd, sub3(x, xs), force)
+        Y = regressor3(trig, qd, xd, a, kin)
+        f = sub3(regressor_dot(Y, theta), fh)
+        drive = add3(xd, mv3(p, _LAM, x))
         nxr = x
         nxdr = xd
-    for i in range(3):
-        out[i] = f[i]
-        out[3 + i] = a[i]
-        state[6 + i] = nxr[i]
-        state[9 + i] = nxdr[i]
+    write_master(out, state, f, a, nxr)
+    put3(state, _XDR, nxdr)
     if mode != 0:
         # theta_hat += -dt Gamma^-1 Y^T drive, then the optional projection onto the box
-        g = (Y[0] * drive[0] + Y[6] * drive[1] + Y[12] * drive[2],
-             Y[1] * drive[0] + Y[7] * drive[1] + Y[13] * drive[2],
-             Y[2] * drive[0] + Y[8] * drive[1] + Y[14] * drive[2],
-             Y[3] * drive[0] + Y[9] * drive[1] + Y[15] * drive[2],
-             Y[4] * drive[0] + Y[10] * drive[1] + Y[16] * drive[2],
-             Y[5] * drive[0] + Y[11] * drive[1] + Y[17] * drive[2])
+        g = regressor_t_dot(Y, drive)
         proj = p[_PROJ] != 0.0
         for k in range(N_THETA):
-            th = theta[k] - dt * _dot6(p, _GI + N_THETA * k, g)
+            th = theta[k] - dt * dot6(p, _GI + N_THETA * k, g)
             if proj:
                 lo = p[_TMIN + k]
                 hi = p[_TMAX + k]
@@ -282,7 +244,7 @@ def master_impedance_step_trig(t, state, inputs, p, dt, out, trig):
                     th = lo
                 elif th > hi:
                     th = hi
-            state[k] = th
+            state[MASTER_STATE_THETA + k] = th
 
 
 # ------------------------------------------------------------------ scenario table
@@ -306,3 +268,6 @@ class MasterSpec(Spec):
         classmethod(lambda cls, v: spd(v)))
     _f = field_validator("gamma", "theta0", "theta_min", "theta_max")(
         classmethod(lambda cls, v: v if v is None else finite(v)))
+
+
+__doc__ = with_layouts(__doc__, PARAMS, STATE)

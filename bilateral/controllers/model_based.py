@@ -28,6 +28,10 @@ nothing removes the last term: that is what the paper's adaptation law and slidi
 The impedance targets are read from the scenario's ``[controllers.master]`` and
 ``[controllers.slave]`` tables (``M_d``, ``B_d``, ``K_d``), so a comparison against the
 proposed pair uses the same targets by construction.
+
+Master and slave pack their parameters alike, by :data:`PARAMS` (listed below, generated from
+its declaration). The master's state holds the nominal ``theta`` (fixed) and ``x_r = x_m``; the
+slave's is unused.
 """
 
 from __future__ import annotations
@@ -40,27 +44,45 @@ from numba import njit
 from ..plants import initial_task_state
 from .registry import BuiltControllers, ControllerPair, register_controller_pair
 
-from .common import master_state_with_model, model_wrench_into, mv, pack_matrix, pack_model
+from .common import (
+    IMPEDANCE_GROUPS, MODEL_GROUPS, differences_into, impedance_values, master_state_with_model,
+    model_of, model_values, model_wrench_into, mv,
+)
+from .layout import N_SLAVE_STATE, Layout, with_layouts
+from .vectors import (
+    ZERO3, add3, master_input_views, slave_input_views, sub3, write_master, write_slave,
+)
 
-# packed layout, master and slave alike
-_MD, _BD, _KD, _MDI = 0, 9, 18, 27
-_THETA = 36
-_KIN = 42
-N_PARAMS = 45
+PARAMS = Layout("model-based parameters, master and slave alike",
+                (*IMPEDANCE_GROUPS, *MODEL_GROUPS))
+"""The packed parameters of either side (``packed`` of :class:`ModelBasedMaster` and
+:class:`ModelBasedSlave`)."""
 
-
-def _pack_impedance(M_d, B_d, K_d, theta, lengths) -> np.ndarray:
-    p = np.zeros(N_PARAMS)
-    md = pack_matrix(p, _MD, "M_d", M_d)
-    pack_matrix(p, _BD, "B_d", B_d)
-    pack_matrix(p, _KD, "K_d", K_d)
-    p[_MDI:_MDI + 9] = np.linalg.inv(md).ravel()
-    pack_model(p, _THETA, _KIN, theta, lengths)
-    return p
+_P = PARAMS.offset
+_MD, _BD, _KD, _MDI = _P["M_d"], _P["B_d"], _P["K_d"], _P["M_d_inv"]
+_THETA, _KIN = _P["theta"], _P["lengths"]
+N_PARAMS = PARAMS.size
 
 
 @dataclass(frozen=True)
-class ModelBasedMaster:
+class _ImpedanceOnModel:
+    """The parameters both sides have: impedance targets and the nominal model, packed."""
+
+    M_d: object
+    B_d: object
+    K_d: object
+    theta: object
+    lengths: object
+    packed: np.ndarray = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self):
+        object.__setattr__(self, "packed", PARAMS.pack(
+            **impedance_values(self.M_d, self.B_d, self.K_d),
+            **model_values(self.theta, self.lengths)))
+
+
+@dataclass(frozen=True)
+class ModelBasedMaster(_ImpedanceOnModel):
     """Parameters of the model-based impedance master.
 
     Parameters
@@ -74,24 +96,13 @@ class ModelBasedMaster:
         Link lengths [m].
     """
 
-    M_d: object
-    B_d: object
-    K_d: object
-    theta: object
-    lengths: object
-    packed: np.ndarray = field(init=False, repr=False, compare=False)
-
-    def __post_init__(self):
-        object.__setattr__(self, "packed", _pack_impedance(self.M_d, self.B_d, self.K_d,
-                                                           self.theta, self.lengths))
-
     def initial_state(self, x0) -> np.ndarray:
-        """State at ``t = 0``: ``[0:6]`` the nominal ``theta`` (fixed), ``[6:9]`` ``x_m`` [m]."""
+        """State at ``t = 0``: ``theta`` the nominal parameters (fixed), ``xr`` ``x_m`` [m]."""
         return master_state_with_model(self.theta, x0)
 
 
 @dataclass(frozen=True)
-class ModelBasedSlave:
+class ModelBasedSlave(_ImpedanceOnModel):
     """Parameters of the model-based impedance slave.
 
     Parameters
@@ -105,21 +116,8 @@ class ModelBasedSlave:
         Link lengths [m].
     """
 
-    M_d: object
-    B_d: object
-    K_d: object
-    theta: object
-    lengths: object
-    packed: np.ndarray = field(init=False, repr=False, compare=False)
-
-    def __post_init__(self):
-        object.__setattr__(self, "packed", _pack_impedance(self.M_d, self.B_d, self.K_d,
-                                                           self.theta, self.lengths))
-
     def initial_state(self) -> np.ndarray:
         """State at ``t = 0`` (unused by this slave): zeros."""
-        from .layout import N_SLAVE_STATE
-
         return np.zeros(N_SLAVE_STATE)
 
 
@@ -127,16 +125,10 @@ class ModelBasedSlave:
 def model_based_master_step(t, state, inputs, p, dt, out, meas):
     """One tick of the model-based master: writes ``f_m``, ``a_m`` into ``out``.
 
-    ``state[6:9]`` is set to ``x_m`` [m] (logged as ``xr``); ``state[0:6]`` keeps the nominal
-    parameters. Layouts in :mod:`.layout`.
+    The state's ``xr`` is set to ``x_m`` [m]; its ``theta`` keeps the nominal parameters.
+    Layouts in :mod:`.layout`.
     """
-    x = inputs[0:3]
-    xd = inputs[3:6]
-    q = inputs[6:9]
-    qd = inputs[9:12]
-    fh = inputs[12:15]
-    xs = inputs[15:18]
-    fe = inputs[18:21]
+    x, xd, q, qd, fh, xs, fe = master_input_views(inputs)
     tmp = np.empty(3)
     rel = np.empty(3)
     a = np.empty(3)
@@ -147,40 +139,28 @@ def model_based_master_step(t, state, inputs, p, dt, out, meas):
         tmp[i] = fh[i] - fe[i] - mv(p, _BD, xd, i) - mv(p, _KD, rel, i)
     for i in range(3):
         a[i] = mv(p, _MDI, tmp, i)
-    model_wrench_into(q, qd, xd, a, p[_THETA:_THETA + 6], p[_KIN:_KIN + 3], f)
-    for i in range(3):
-        out[i] = f[i] - fh[i]
-        out[3 + i] = a[i]
-        state[6 + i] = x[i]
+    theta, kin = model_of(p, _THETA, _KIN)
+    model_wrench_into(q, qd, xd, a, theta, kin, f)
+    write_master(out, state, sub3(f, fh), a, x)
 
 
 @njit(cache=True)
 def model_based_slave_step(t, state, inputs, p, dt, out, meas):
     """One tick of the model-based slave: writes ``f_s`` and ``S = 0`` into ``out``."""
-    xs = inputs[0:3]
-    xds = inputs[3:6]
-    q = inputs[6:9]
-    qd = inputs[9:12]
-    fe = inputs[12:15]
-    xm = inputs[15:18]
-    xdm = inputs[18:21]
-    am = inputs[21:24]
+    xs, xds, q, qd, fe, xm, xdm, am = slave_input_views(inputs)
     e = np.empty(3)
     ed = np.empty(3)
     tmp = np.empty(3)
     u = np.empty(3)
     f = np.empty(3)
-    for i in range(3):
-        e[i] = xs[i] - xm[i]
-        ed[i] = xds[i] - xdm[i]
+    differences_into(xs, xm, xds, xdm, e, ed)
     for i in range(3):
         tmp[i] = mv(p, _BD, ed, i) + mv(p, _KD, e, i) + fe[i]
     for i in range(3):
         u[i] = am[i] - mv(p, _MDI, tmp, i)
-    model_wrench_into(q, qd, xds, u, p[_THETA:_THETA + 6], p[_KIN:_KIN + 3], f)
-    for i in range(3):
-        out[i] = f[i] + fe[i]
-        out[3 + i] = 0.0
+    theta, kin = model_of(p, _THETA, _KIN)
+    model_wrench_into(q, qd, xds, u, theta, kin, f)
+    write_slave(out, add3(f, fe), ZERO3)
 
 
 # ------------------------------------------------------------------ registration
@@ -209,3 +189,6 @@ MODEL_BASED = register_controller_pair(ControllerPair(
     docs="docs/baselines.md",
     module=__name__,
 ))
+
+
+__doc__ = with_layouts(__doc__, PARAMS)

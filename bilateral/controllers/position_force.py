@@ -12,6 +12,10 @@ environment force, scaled by ``k_f``. With ``f_e`` the force of the slave on the
 The master uses no model: in steady state the operator holds ``f_h = k_f f_e``. Known answer
 (tested): with ``f_e = 0`` and ``B_m = 0`` the master command is zero and the master arm moves
 exactly as the free arm under the operator's force alone.
+
+The master's packed parameters are laid out by :data:`MASTER_PARAMS`, the slave's by
+:data:`SLAVE_PARAMS` (both listed below, generated from their declarations). The master's state
+holds the nominal ``theta`` (logged only) and ``x_r = x_m``; the slave's is unused.
 """
 
 from __future__ import annotations
@@ -27,28 +31,37 @@ from ..specs import Matrix, Spec, VectorOrScalar, finite, nonnegative3, spd
 from .registry import (
     BuiltControllers, ControllerPair, ControllerTable, register_controller_pair,
 )
-from .common import Compensation
-
-from ..validation import as_array
+from ..validation import as_array, as_matrix3
 from .common import (
-    compensated_wrench_into,
-    compensation_code,
-    master_state_with_model,
-    mv,
-    pack_matrix,
-    pack_model,
-    pack_nonnegative_diagonal,
+    MODEL_GROUPS, Compensation, compensated_wrench_into, compensation_code, differences_into,
+    master_state_with_model, model_of, model_values, mv, nonnegative_diagonal,
+)
+from .layout import N_SLAVE_STATE, Layout, with_layouts
+from .vectors import (
+    ZERO3, master_input_values, mv3, scale3, slave_input_views, sub3, write_master, write_slave,
 )
 
-# master packed layout
-_M_KF, _M_B = 0, 1
-N_MASTER_PARAMS = 10
-# slave packed layout
-_KP, _KD, _MNI = 0, 9, 18
-_MODE = 27
-_THETA = 28
-_KIN = 34
-N_SLAVE_PARAMS = 37
+MASTER_PARAMS = Layout("position-force master parameters", (
+    ("k_f", 1, "force-scaling gain k_f [-]"),
+    ("b", 9, "the master's local damping B_m, diagonal 3x3 row-major [N s/m]"),
+))
+"""The master's packed parameters (``master_packed`` of :class:`PositionForce`)."""
+
+SLAVE_PARAMS = Layout("position-force slave parameters", (
+    ("kp", 9, "position gain K_p, 3x3 row-major [N/m] (rotational axis [N m/rad])"),
+    ("kd", 9, "velocity gain K_d, 3x3 row-major [N s/m] (rotational axis [N m s/rad])"),
+    ("M_n_inv", 9, "M_n^-1, 3x3 row-major [1/kg]"),
+    ("compensation", 1, "index of the compensation in COMPENSATIONS [-]"),
+    *MODEL_GROUPS,
+))
+"""The slave's packed parameters (``slave_packed`` of :class:`PositionForce`)."""
+
+_M_KF, _M_B = MASTER_PARAMS.offset["k_f"], MASTER_PARAMS.offset["b"]
+N_MASTER_PARAMS = MASTER_PARAMS.size
+_P = SLAVE_PARAMS.offset
+_KP, _KD, _MNI, _MODE = _P["kp"], _P["kd"], _P["M_n_inv"], _P["compensation"]
+_THETA, _KIN = _P["theta"], _P["lengths"]
+N_SLAVE_PARAMS = SLAVE_PARAMS.size
 
 
 @dataclass(frozen=True)
@@ -91,16 +104,14 @@ class PositionForce:
     slave_packed: np.ndarray = field(init=False, repr=False, compare=False)
 
     def __post_init__(self):
-        pm = np.zeros(N_MASTER_PARAMS)
-        pm[_M_KF] = float(as_array("k_f", self.k_f, ()))
-        pack_nonnegative_diagonal(pm, _M_B, "b_m", self.b_m)
-        ps = np.zeros(N_SLAVE_PARAMS)
-        pack_matrix(ps, _KP, "kp", self.kp)
-        pack_matrix(ps, _KD, "kd", self.kd)
-        mn = pack_matrix(ps, _MNI, "M_n", self.M_n)
-        ps[_MNI:_MNI + 9] = np.linalg.inv(mn).ravel()
-        ps[_MODE] = compensation_code(self.compensation)
-        pack_model(ps, _THETA, _KIN, self.theta_s, self.lengths_s)
+        pm = MASTER_PARAMS.pack(k_f=float(as_array("k_f", self.k_f, ())),
+                                b=nonnegative_diagonal("b_m", self.b_m))
+        kp = as_matrix3("kp", self.kp, spd=True)
+        kd = as_matrix3("kd", self.kd, spd=True)
+        mn = as_matrix3("M_n", self.M_n, spd=True)
+        ps = SLAVE_PARAMS.pack(kp=kp, kd=kd, M_n_inv=np.linalg.inv(mn),
+                               compensation=compensation_code(self.compensation),
+                               **model_values(self.theta_s, self.lengths_s))
         object.__setattr__(self, "master_packed", pm)
         object.__setattr__(self, "slave_packed", ps)
 
@@ -110,47 +121,30 @@ class PositionForce:
 
     def slave_initial_state(self) -> np.ndarray:
         """Slave state at ``t = 0`` (unused): zeros."""
-        from .layout import N_SLAVE_STATE
-
         return np.zeros(N_SLAVE_STATE)
 
 
 @njit(cache=True)
 def position_force_master_step(t, state, inputs, p, dt, out, meas):
     """One tick of the force-reflecting master: writes ``f_m`` and ``a_m = 0`` into ``out``."""
-    x = inputs[0:3]
-    xd = inputs[3:6]
-    fe = inputs[18:21]
-    kf = p[_M_KF]
-    for i in range(3):
-        out[i] = -kf * fe[i] - mv(p, _M_B, xd, i)
-        out[3 + i] = 0.0
-        state[6 + i] = x[i]
+    x, xd, _, _, _, _, fe = master_input_values(inputs)
+    write_master(out, state, sub3(scale3(-p[_M_KF], fe), mv3(p, _M_B, xd)), ZERO3, x)
 
 
 @njit(cache=True)
 def position_force_slave_step(t, state, inputs, p, dt, out, meas):
     """One tick of the position-servo slave: writes ``f_s`` and ``S = 0`` into ``out``."""
-    xs = inputs[0:3]
-    xds = inputs[3:6]
-    q = inputs[6:9]
-    qd = inputs[9:12]
-    xm = inputs[15:18]
-    xdm = inputs[18:21]
+    xs, xds, q, qd, _, xm, xdm, _ = slave_input_views(inputs)
     e = np.empty(3)
     ed = np.empty(3)
     u = np.empty(3)
     f = np.empty(3)
-    for i in range(3):
-        e[i] = xm[i] - xs[i]
-        ed[i] = xdm[i] - xds[i]
+    differences_into(xm, xs, xdm, xds, e, ed)
     for i in range(3):
         u[i] = mv(p, _KP, e, i) + mv(p, _KD, ed, i)
-    compensated_wrench_into(int(p[_MODE]), q, qd, xds, u, p, _MNI, p[_THETA:_THETA + 6],
-                            p[_KIN:_KIN + 3], f)
-    for i in range(3):
-        out[i] = f[i]
-        out[3 + i] = 0.0
+    theta, kin = model_of(p, _THETA, _KIN)
+    compensated_wrench_into(int(p[_MODE]), q, qd, xds, u, p, _MNI, theta, kin, f)
+    write_slave(out, f, ZERO3)
 
 
 # ------------------------------------------------------------------ registration
@@ -200,3 +194,6 @@ POSITION_FORCE = register_controller_pair(ControllerPair(
     docs="docs/baselines.md",
     module=__name__,
 ))
+
+
+__doc__ = with_layouts(__doc__, MASTER_PARAMS, SLAVE_PARAMS)

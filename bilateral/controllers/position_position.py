@@ -18,6 +18,10 @@ Known answer (tested): with exact models, ``"inverse-dynamics"``, ``B_m = B_s = 
 or environment force and ``M_n = m I``, the error obeys ``m edd + 2 K_d ed + 2 K_p e = 0`` and the
 midpoint ``(x_m + x_s) / 2`` moves at constant velocity: two equal masses joined by a
 spring-damper.
+
+Master and slave pack their parameters alike, by :data:`PARAMS` (listed below, generated from
+its declaration). The master's state holds the nominal ``theta`` (logged only), ``x_r = x_m``
+and the differentiator's slots (:data:`~.common.RECEIVED`); the slave's is unused.
 """
 
 from __future__ import annotations
@@ -33,25 +37,30 @@ from ..specs import Matrix, Spec, VectorOrScalar, nonnegative3, spd
 from .registry import (
     BuiltControllers, ControllerPair, ControllerTable, register_controller_pair,
 )
-from .common import Compensation
-
+from ..validation import as_matrix3
 from .common import (
-    compensated_wrench_into,
-    compensation_code,
-    master_state_with_model,
-    mv,
-    pack_matrix,
-    pack_model,
-    pack_nonnegative_diagonal,
+    MODEL_GROUPS, Compensation, compensated_wrench_into, compensation_code, differences_into,
+    master_state_with_model, model_of, model_values, mv, nonnegative_diagonal,
     received_derivatives_into,
 )
+from .layout import N_SLAVE_STATE, Layout, with_layouts
+from .vectors import ZERO3, master_input_views, mv3, slave_input_views, write_master, write_slave
 
-# packed layout, master and slave alike
-_KP, _KD, _B, _MNI = 0, 9, 18, 27
-_MODE = 36
-_THETA = 37
-_KIN = 43
-N_PARAMS = 46
+PARAMS = Layout("position-position parameters, master and slave alike", (
+    ("kp", 9, "coupling stiffness K_p, 3x3 row-major [N/m] (rotational axis [N m/rad])"),
+    ("kd", 9, "coupling damping K_d, 3x3 row-major [N s/m] (rotational axis [N m s/rad])"),
+    ("b", 9, "the side's local damping B_m or B_s, diagonal 3x3 row-major [N s/m]"),
+    ("M_n_inv", 9, "M_n^-1, 3x3 row-major [1/kg]"),
+    ("compensation", 1, "index of the compensation in COMPENSATIONS [-]"),
+    *MODEL_GROUPS,
+))
+"""The packed parameters of either side (``master_packed``, ``slave_packed`` of
+:class:`PositionPosition`)."""
+
+_P = PARAMS.offset
+_KP, _KD, _B, _MNI = _P["kp"], _P["kd"], _P["b"], _P["M_n_inv"]
+_MODE, _THETA, _KIN = _P["compensation"], _P["theta"], _P["lengths"]
+N_PARAMS = PARAMS.size
 
 
 @dataclass(frozen=True)
@@ -93,14 +102,13 @@ class PositionPosition:
     def __post_init__(self):
         for side, b, theta, lengths in (("master", self.b_m, self.theta_m, self.lengths_m),
                                         ("slave", self.b_s, self.theta_s, self.lengths_s)):
-            p = np.zeros(N_PARAMS)
-            pack_matrix(p, _KP, "kp", self.kp)
-            pack_matrix(p, _KD, "kd", self.kd)
-            pack_nonnegative_diagonal(p, _B, "b_m" if side == "master" else "b_s", b)
-            mn = pack_matrix(p, _MNI, "M_n", self.M_n)
-            p[_MNI:_MNI + 9] = np.linalg.inv(mn).ravel()
-            p[_MODE] = compensation_code(self.compensation)
-            pack_model(p, _THETA, _KIN, theta, lengths)
+            kp = as_matrix3("kp", self.kp, spd=True)
+            kd = as_matrix3("kd", self.kd, spd=True)
+            b = nonnegative_diagonal("b_m" if side == "master" else "b_s", b)
+            mn = as_matrix3("M_n", self.M_n, spd=True)
+            p = PARAMS.pack(kp=kp, kd=kd, b=b, M_n_inv=np.linalg.inv(mn),
+                            compensation=compensation_code(self.compensation),
+                            **model_values(theta, lengths))
             object.__setattr__(self, f"{side}_packed", p)
 
     def master_initial_state(self, x0, xs0, xds0) -> np.ndarray:
@@ -110,8 +118,6 @@ class PositionPosition:
 
     def slave_initial_state(self) -> np.ndarray:
         """Slave state at ``t = 0`` (unused): zeros."""
-        from .layout import N_SLAVE_STATE
-
         return np.zeros(N_SLAVE_STATE)
 
 
@@ -120,13 +126,10 @@ def position_position_master_step(t, state, inputs, p, dt, out, meas):
     """One tick of the position-position master: writes ``f_m`` and ``a_m`` into ``out``.
 
     ``a_m`` is ``M_n^-1 u_m`` under ``"inverse-dynamics"`` and 0 otherwise (the slave does not
-    use it). ``state[9:16]``: the differentiator of the received ``x_s``.
+    use it). The state's :data:`~.common.RECEIVED` slots: the differentiator of the received
+    ``x_s``.
     """
-    x = inputs[0:3]
-    xd = inputs[3:6]
-    q = inputs[6:9]
-    qd = inputs[9:12]
-    xs = inputs[15:18]
+    x, xd, q, qd, _, xs, _ = master_input_views(inputs)
     vs = np.empty(3)
     acc = np.empty(3)
     e = np.empty(3)
@@ -134,43 +137,29 @@ def position_position_master_step(t, state, inputs, p, dt, out, meas):
     u = np.empty(3)
     f = np.empty(3)
     received_derivatives_into(state, xs, dt, vs, acc)
-    for i in range(3):
-        e[i] = xs[i] - x[i]
-        ed[i] = vs[i] - xd[i]
+    differences_into(xs, x, vs, xd, e, ed)
     for i in range(3):
         u[i] = mv(p, _KP, e, i) + mv(p, _KD, ed, i) - mv(p, _B, xd, i)
     mode = int(p[_MODE])
-    compensated_wrench_into(mode, q, qd, xd, u, p, _MNI, p[_THETA:_THETA + 6],
-                            p[_KIN:_KIN + 3], f)
-    for i in range(3):
-        out[i] = f[i]
-        out[3 + i] = mv(p, _MNI, u, i) if mode == 2 else 0.0
-        state[6 + i] = x[i]
+    theta, kin = model_of(p, _THETA, _KIN)
+    compensated_wrench_into(mode, q, qd, xd, u, p, _MNI, theta, kin, f)
+    write_master(out, state, f, mv3(p, _MNI, u) if mode == 2 else ZERO3, x)
 
 
 @njit(cache=True)
 def position_position_slave_step(t, state, inputs, p, dt, out, meas):
     """One tick of the position-position slave: writes ``f_s`` and ``S = 0`` into ``out``."""
-    xs = inputs[0:3]
-    xds = inputs[3:6]
-    q = inputs[6:9]
-    qd = inputs[9:12]
-    xm = inputs[15:18]
-    xdm = inputs[18:21]
+    xs, xds, q, qd, _, xm, xdm, _ = slave_input_views(inputs)
     e = np.empty(3)
     ed = np.empty(3)
     u = np.empty(3)
     f = np.empty(3)
-    for i in range(3):
-        e[i] = xm[i] - xs[i]
-        ed[i] = xdm[i] - xds[i]
+    differences_into(xm, xs, xdm, xds, e, ed)
     for i in range(3):
         u[i] = mv(p, _KP, e, i) + mv(p, _KD, ed, i) - mv(p, _B, xds, i)
-    compensated_wrench_into(int(p[_MODE]), q, qd, xds, u, p, _MNI, p[_THETA:_THETA + 6],
-                            p[_KIN:_KIN + 3], f)
-    for i in range(3):
-        out[i] = f[i]
-        out[3 + i] = 0.0
+    theta, kin = model_of(p, _THETA, _KIN)
+    compensated_wrench_into(int(p[_MODE]), q, qd, xds, u, p, _MNI, theta, kin, f)
+    write_slave(out, f, ZERO3)
 
 
 # ------------------------------------------------------------------ registration
@@ -223,3 +212,6 @@ POSITION_POSITION = register_controller_pair(ControllerPair(
     docs="docs/baselines.md",
     module=__name__,
 ))
+
+
+__doc__ = with_layouts(__doc__, PARAMS)

@@ -16,6 +16,9 @@ nominal model (the paper notes derive it and say how it departs from the print):
 
 with ``a_m`` the master's commanded acceleration received over the channel, and
 ``sw = sign`` (as printed) or ``sw(S) = sat(S / phi)`` (boundary layer of width ``phi``).
+
+The packed parameters are laid out by :data:`PARAMS`, the controller's part of the slave state
+by :data:`STATE`; both are listed below, generated from their declarations.
 """
 
 from __future__ import annotations
@@ -31,18 +34,36 @@ from typing import Literal
 from ..specs import Matrix, Spec, VectorOrScalar, spd, vec3_or_scalar
 
 from ..errors import ParameterError
-from ..robots.planar3r_kernels import N_THETA, arm_trig
-from ..robots.task_space_kernels import task_regressor_trig
-from ..validation import as_array, as_choice, as_matrix3
+from ..validation import as_array, as_choice
+from .common import IMPEDANCE_GROUPS, MODEL_GROUPS, impedance_values, model_values
+from .layout import N_SLAVE_STATE, SLAVE_IN_Q, SLAVE_STATE_LAYOUT, Layout, with_layouts
+from .vectors import (
+    add3, arm_trig3, euler3, mv3, put3, regressor3, regressor_dot, slave_input_values, sub3, vec3,
+    vec6, write_slave,
+)
 
 SWITCHINGS = ("sign", "saturation")
 
-_MD, _BD, _KD, _MDI = 0, 9, 18, 27
-_KG = 36
-_SW, _PHI = 39, 40
-_THETA = 41
-_KIN = 47
-N_PARAMS = 50
+PARAMS = Layout("sliding-mode impedance parameters", (
+    *IMPEDANCE_GROUPS,
+    ("k_g", 3, "switching gains, the diagonal of K_g [m/s^2]"),
+    ("switching", 1, "index of the switching function in SWITCHINGS [-] (0 sign, 1 saturation)"),
+    ("phi", 1, "boundary-layer width [m/s]"),
+    *MODEL_GROUPS,
+))
+"""The slave's packed parameters (:attr:`SlidingModeImpedance.packed`)."""
+
+STATE = SLAVE_STATE_LAYOUT.sub("own", "sliding-mode state (its own part)", (
+    ("integral", 3, "the integral of eq. (7) [m/s, m/s, rad/s]"),
+))
+"""The sliding-mode controller's slots of the slave state."""
+
+_P = PARAMS.offset
+_MD, _BD, _KD, _MDI = _P["M_d"], _P["B_d"], _P["K_d"], _P["M_d_inv"]
+_KG, _SW, _PHI = _P["k_g"], _P["switching"], _P["phi"]
+_THETA, _KIN = _P["theta"], _P["lengths"]
+N_PARAMS = PARAMS.size
+_INTEGRAL = STATE.offset["integral"]
 
 
 @dataclass(frozen=True)
@@ -77,60 +98,29 @@ class SlidingModeImpedance:
     packed: np.ndarray = field(init=False, repr=False, compare=False)
 
     def __post_init__(self):
-        p = np.zeros(N_PARAMS)
-        md = as_matrix3("M_d", self.M_d, spd=True)
-        p[_MD:_MD + 9] = md.ravel()
-        p[_BD:_BD + 9] = as_matrix3("B_d", self.B_d, spd=True).ravel()
-        p[_KD:_KD + 9] = as_matrix3("K_d", self.K_d, spd=True).ravel()
-        p[_MDI:_MDI + 9] = np.linalg.inv(md).ravel()
+        values = impedance_values(self.M_d, self.B_d, self.K_d)
         kg = np.asarray(self.k_g, dtype=object)
         kg = (as_array("k_g", self.k_g, ()) * np.ones(3) if kg.ndim == 0
               else as_array("k_g", self.k_g, (3,)))
         if np.any(kg <= 0):
             raise ParameterError(f"k_g: expected values > 0, got {kg.tolist()}")
-        p[_KG:_KG + 3] = kg
-        p[_SW] = SWITCHINGS.index(as_choice("switching", self.switching, SWITCHINGS))
+        switching = SWITCHINGS.index(as_choice("switching", self.switching, SWITCHINGS))
         phi = float(as_array("phi", self.phi, ()))
         if phi <= 0:
             raise ParameterError(f"phi: expected a value > 0, got {phi}")
-        p[_PHI] = phi
-        p[_THETA:_THETA + 6] = as_array("theta", self.theta, (N_THETA,))
-        p[_KIN:_KIN + 3] = as_array("lengths", self.lengths, (3,))
+        p = PARAMS.pack(**values, k_g=kg, switching=switching, phi=phi,
+                        **model_values(self.theta, self.lengths))
         object.__setattr__(self, "packed", p)
 
     def initial_state(self) -> np.ndarray:
         """Controller state at ``t = 0``: the integral of eq. (7) starts at zero."""
-        from .layout import N_SLAVE_STATE
-
         return np.zeros(N_SLAVE_STATE)
-
-
-@njit(cache=True, inline="always")
-def _mv(p, off, x, i):
-    return p[off + 3 * i] * x[0] + p[off + 3 * i + 1] * x[1] + p[off + 3 * i + 2] * x[2]
-
-
-@njit(cache=True)
-def switch_function(s, switching, phi):
-    """``sign(s)`` (switching 0) or ``sat(s / phi)`` (switching 1)."""
-    if switching == 0:
-        if s > 0.0:
-            return 1.0
-        if s < 0.0:
-            return -1.0
-        return 0.0
-    z = s / phi
-    if z > 1.0:
-        return 1.0
-    if z < -1.0:
-        return -1.0
-    return z
 
 
 @njit(cache=True, error_model="numpy")
 def _switch(s, switching, phi):
-    """:func:`switch_function` that cannot raise (``phi > 0`` is validated at build time), so
-    that :func:`sliding_mode_step` needs no reference counting of its arrays."""
+    """:func:`switch_function`, compiled so that it cannot raise (``phi > 0`` is validated at
+    build time): :func:`sliding_mode_step` then needs no reference counting of its arrays."""
     if switching == 0:
         if s > 0.0:
             return 1.0
@@ -146,49 +136,41 @@ def _switch(s, switching, phi):
 
 
 @njit(cache=True)
-def sliding_mode_step(t, state, inputs, p, dt, out):
-    """One control tick of the slave: writes ``f_s``, ``S`` into ``out``, updates ``state``.
+def switch_function(s, switching, phi):
+    """``sign(s)`` (switching 0) or ``sat(s / phi)`` (switching 1), for ``phi > 0`` [m/s]."""
+    return _switch(s, switching, phi)
 
-    ``state``: ``[0:3]`` the integral of eq. (7) [m/s]. Allocation-free.
-    """
-    sliding_mode_step_trig(t, state, inputs, p, dt, out,
-                           arm_trig(inputs[6], inputs[7], inputs[8]))
+
+@njit(cache=True, inline="always")
+def _sub_switching(a, kg, s, switching, phi):
+    """``a - K_g sw(S)`` for ``K_g = diag(kg)``, as a 3-tuple [m/s^2]."""
+    return (a[0] - kg[0] * _switch(s[0], switching, phi),
+            a[1] - kg[1] * _switch(s[1], switching, phi),
+            a[2] - kg[2] * _switch(s[2], switching, phi))
+
+
+@njit(cache=True)
+def sliding_mode_step(t, state, inputs, p, dt, out):
+    """One control tick of the slave: writes ``f_s``, ``S`` into ``out``, updates ``state``
+    (:data:`STATE`: the integral of eq. (7)). Allocation-free."""
+    sliding_mode_step_trig(t, state, inputs, p, dt, out, arm_trig3(vec3(inputs, SLAVE_IN_Q)))
 
 
 @njit(cache=True)
 def sliding_mode_step_trig(t, state, inputs, p, dt, out, trig):
     """:func:`sliding_mode_step` given ``trig = arm_trig(q_s)`` (the simulator has it from its
     measurement); bit-identical."""
-    e = (inputs[0] - inputs[15], inputs[1] - inputs[16], inputs[2] - inputs[17])
-    ed = (inputs[3] - inputs[18], inputs[4] - inputs[19], inputs[5] - inputs[20])
-    fe = (inputs[12], inputs[13], inputs[14])
-    tmp = (_mv(p, _BD, ed, 0) + _mv(p, _KD, e, 0) + fe[0],
-           _mv(p, _BD, ed, 1) + _mv(p, _KD, e, 1) + fe[1],
-           _mv(p, _BD, ed, 2) + _mv(p, _KD, e, 2) + fe[2])
-    w = (_mv(p, _MDI, tmp, 0), _mv(p, _MDI, tmp, 1), _mv(p, _MDI, tmp, 2))
+    x, xd, _, qd, fe, xm, xdm, am = slave_input_values(inputs)
+    e = sub3(x, xm)
+    ed = sub3(xd, xdm)
+    w = mv3(p, _MDI, add3(add3(mv3(p, _BD, ed), mv3(p, _KD, e)), fe))
     sw_mode = int(p[_SW])
     phi = p[_PHI]
-    s0 = ed[0] + state[0]
-    s1 = ed[1] + state[1]
-    s2 = ed[2] + state[2]
-    u0 = inputs[21] - w[0] - p[_KG] * _switch(s0, sw_mode, phi)
-    u1 = inputs[22] - w[1] - p[_KG + 1] * _switch(s1, sw_mode, phi)
-    u2 = inputs[23] - w[2] - p[_KG + 2] * _switch(s2, sw_mode, phi)
-    Y = task_regressor_trig(trig, inputs[9], inputs[10], inputs[11], inputs[3], inputs[4],
-                            inputs[5], u0, u1, u2, (p[_KIN], p[_KIN + 1], p[_KIN + 2]))
-    th = (p[_THETA], p[_THETA + 1], p[_THETA + 2], p[_THETA + 3], p[_THETA + 4], p[_THETA + 5])
-    out[0] = (Y[0] * th[0] + Y[1] * th[1] + Y[2] * th[2] + Y[3] * th[3] + Y[4] * th[4]
-              + Y[5] * th[5]) + fe[0]
-    out[1] = (Y[6] * th[0] + Y[7] * th[1] + Y[8] * th[2] + Y[9] * th[3] + Y[10] * th[4]
-              + Y[11] * th[5]) + fe[1]
-    out[2] = (Y[12] * th[0] + Y[13] * th[1] + Y[14] * th[2] + Y[15] * th[3] + Y[16] * th[4]
-              + Y[17] * th[5]) + fe[2]
-    out[3] = s0
-    out[4] = s1
-    out[5] = s2
-    state[0] += dt * w[0]
-    state[1] += dt * w[1]
-    state[2] += dt * w[2]
+    s = add3(ed, vec3(state, _INTEGRAL))
+    u = _sub_switching(sub3(am, w), vec3(p, _KG), s, sw_mode, phi)
+    Y = regressor3(trig, qd, xd, u, vec3(p, _KIN))
+    write_slave(out, add3(regressor_dot(Y, vec6(p, _THETA)), fe), s)
+    put3(state, _INTEGRAL, euler3(vec3(state, _INTEGRAL), dt, w))
 
 
 # ------------------------------------------------------------------ scenario table
@@ -219,3 +201,6 @@ class SlaveSpec(Spec):
         if not math.isfinite(v) or v <= 0:
             raise ValueError(f"expected a finite value > 0, got {v}")
         return v
+
+
+__doc__ = with_layouts(__doc__, PARAMS, STATE)

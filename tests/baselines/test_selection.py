@@ -1,10 +1,9 @@
 """Selecting a controller: names, parameters, and the messages that reject bad ones."""
 
-import numpy as np
 import pytest
 
 from bilateral.compare import parse_controllers, parse_uncertainties, plot_overlay, with_controller
-from bilateral.controllers.common import compensation_code, pack_nonnegative_diagonal
+from bilateral.controllers.common import compensation_code, nonnegative_diagonal
 from bilateral.controllers.four_channel import FourChannel
 from bilateral.errors import ParameterError, ScenarioError
 from bilateral.robots.planar3r import Planar3R
@@ -104,7 +103,7 @@ def test_packing_checks():
                                              "inverse-dynamics"):
         compensation_code("full")
     with pytest.raises(ParameterError, match=r"b_s: expected values >= 0, got \[1.0, -1.0, 1.0\]"):
-        pack_nonnegative_diagonal(np.zeros(9), 0, "b_s", [1.0, -1.0, 1.0])
+        nonnegative_diagonal("b_s", [1.0, -1.0, 1.0])
 
 
 def test_compare_inputs():

@@ -10,15 +10,14 @@ from __future__ import annotations
 
 
 def offsets(groups) -> tuple[dict[str, int], int]:
-    """``({name: offset}, total width)`` of a layout.
+    """``({name: offset}, total width)`` of a layout (a name declared twice keeps its last
+    offset: :class:`bilateral.controllers.layout.Layout` rejects that).
 
     >>> offsets((("x", 3, "pose"), ("f", 3, "force")))
     ({'x': 0, 'f': 3}, 6)
     """
     out, col = {}, 0
     for name, width, _ in groups:
-        if name in out:
-            raise ValueError(f"layout: group {name!r} is declared twice")
         out[name] = col
         col += width
     return out, col

@@ -82,8 +82,8 @@ def _unjit(modules):
 def count_tick() -> dict:
     import bilateral
     from bilateral.loop import planar_plant as loop
-    from bilateral.controllers import master_impedance, slave_sliding_mode
-    from bilateral.interaction import models
+    from bilateral.controllers import master_impedance, slave_sliding_mode, vectors
+    from bilateral.interaction import models, paper
     from bilateral.robots import planar3r_kernels, task_space_kernels
     from bilateral.simulate import pack_scenario
 
@@ -91,14 +91,17 @@ def count_tick() -> dict:
     r = pack_scenario(scenario)
     trace = bilateral.simulate(scenario)
     row = trace.data[1000]  # a state in the middle of the run
-    _unjit([loop, planar3r_kernels, task_space_kernels, models, master_impedance,
-            slave_sliding_mode])
+    _unjit([loop, planar3r_kernels, task_space_kernels, models, paper, master_impedance,
+            slave_sliding_mode, vectors])
+    # the plant kernels' force stubs, bound to the paper's models (as the assembly does)
+    loop.operator_force = paper.paper_operator_force
+    loop.environment_force = paper.paper_environment_force
 
     def tup(a):
         return tuple(F(v) for v in a)
 
     par = (tup(r.kin_m), tup(r.theta_m), tup(r.xhome_m), tup(r.kin_s), tup(r.theta_s),
-           tup(r.xhome_s), tup(r.inter))
+           tup(r.xhome_s), tup(r.op_params), tup(r.env_params))
     y = tup(row[1:13])
     dt = F(r.dt)
     h, h2, h6 = dt / 1, F(0.5) * dt, dt / F(6.0)
@@ -109,11 +112,11 @@ def count_tick() -> dict:
     kin_part = dict(COUNT)
     COUNT.clear()
     t = F(1.0)
-    alpha = models.alpha_0_tuple(t, par[6])
+    alpha = paper.paper_drive(t, par[6])
     alpha_one = dict(COUNT)
     COUNT.clear()
-    fh = models.operator_force_alpha(alpha, *xm, *xdm, par[6])
-    fe = models.environment_force_tuple(*xs, *xds, par[6])
+    fh = paper.paper_operator_force(alpha, xm, xdm, par[6])
+    fe = paper.paper_environment_force(t, xs, xds, par[7])
     L_m = loop.mass_factor(par[1], tr_m)
     L_s = loop.mass_factor(par[4], tr_s)
     # controllers (object arrays of counting floats)
@@ -137,7 +140,7 @@ def count_tick() -> dict:
     ts = t + 0 * h
     _ = ts + F(0.5) * h, ts + h
     before = dict(COUNT)
-    loop.rk4_step(y, q1m, q1s, alpha, alpha, h, h2, h6, tau_m, tau_s, par)
+    loop.rk4_step(y, q1m, q1s, t, alpha, t, alpha, h, h2, h6, tau_m, tau_s, par)
     rk = {k: COUNT[k] - before.get(k, 0) for k in COUNT}
     total = Counter(COUNT)
     for k, v in kin_part.items():

@@ -17,6 +17,7 @@ from .errors import (  # noqa: E402
     ParameterTypeError,
     ScenarioError,
     SimulationDiverged,
+    SimulationInterrupted,
     SingularConfigurationError,
 )
 from .metrics import compute_metrics  # noqa: E402
@@ -25,6 +26,7 @@ from .robots import Planar3R  # noqa: E402
 from .scenario import Scenario, builtin_names, load_scenario  # noqa: E402
 from .simulate import simulate  # noqa: E402
 from .batch import simulate_batch  # noqa: E402
+from . import plugins  # noqa: E402,F401  (bilateral.plugins.load_plugin)
 from .trace import Trace, read_trace_csv  # noqa: E402
 from .trace_io import read_trace, write_trace  # noqa: E402
 
@@ -39,6 +41,7 @@ __all__ = [
     "Scenario",
     "ScenarioError",
     "SimulationDiverged",
+    "SimulationInterrupted",
     "SingularConfigurationError",
     "Trace",
     "builtin_names",

@@ -20,10 +20,14 @@ from bilateral.controllers import (
 from bilateral.controllers.layout import (
     MASTER_IN_X, MASTER_IN_XD, MASTER_IN_XS, MASTER_OUT_AM, MASTER_OUT_FM, N_MASTER_STATE,
     N_SLAVE_STATE, SLAVE_IN_X, SLAVE_IN_XD, SLAVE_IN_XDM, SLAVE_IN_XM, SLAVE_OUT_FS,
-    SLAVE_OUT_S)
+    SLAVE_OUT_S, Layout)
 from bilateral.specs import Spec, VectorOrScalar, vec3_or_scalar
 
-K, B = 0, 3          # params: k (3 values), then b (3 values)
+PARAMS = Layout("spring-damper parameters", (
+    ("k", 3, "stiffness per task axis [N/m, N/m, N m/rad]"),
+    ("b", 3, "damping per task axis [N s/m, N s/m, N m s/rad]"),
+))
+K, B = PARAMS.offset["k"], PARAMS.offset["b"]      # compile-time constants in the steps
 
 
 class SpringDamperSpec(Spec):
@@ -60,8 +64,8 @@ def slave_step(t, state, inputs, params, dt, out, meas):
 
 def build(scenario, master, slave, interaction) -> BuiltControllers:
     spec = scenario.controllers.spring_damper
-    params = np.concatenate([np.broadcast_to(np.asarray(spec.k, float), 3),
-                             np.broadcast_to(np.asarray(spec.b, float), 3)])
+    params = PARAMS.pack(k=np.broadcast_to(np.asarray(spec.k, float), 3),
+                         b=np.broadcast_to(np.asarray(spec.b, float), 3))
     return BuiltControllers(params, np.zeros(N_MASTER_STATE), params, np.zeros(N_SLAVE_STATE))
 
 

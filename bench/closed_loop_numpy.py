@@ -63,10 +63,11 @@ def model_of(scenario) -> Model:
     from bilateral.controllers import master_impedance as mi
     from bilateral.controllers import slave_sliding_mode as sm
     from bilateral.interaction import models as im
+    from bilateral.plants import build_interaction
     from bilateral.simulate import pack_scenario
 
     r = pack_scenario(scenario)
-    mp, sp, ip = r.master_params, r.slave_params, r.inter
+    mp, sp, ip = r.master_params, r.slave_params, build_interaction(scenario).packed
 
     def mat(p, off):
         return p[off:off + 9].reshape(3, 3).copy()

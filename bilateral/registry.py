@@ -9,6 +9,7 @@ thing a new part has to do besides defining itself: the scenario schema, ``bilat
 from __future__ import annotations
 
 import difflib
+import inspect
 from collections.abc import Iterator
 from typing import Generic, TypeVar
 
@@ -96,3 +97,16 @@ class Registry(Generic[R]):
 
     def __len__(self) -> int:
         return len(self._records)
+
+
+def check_kernel(kind: str, name: str, which: str, func, parameters: tuple[str, ...]) -> None:
+    """Raise unless ``func`` is a numba-compiled function of ``len(parameters)`` parameters
+    (the message names the part, the kernel and the parameters expected)."""
+    py = getattr(func, "py_func", None)
+    if py is None:
+        raise ParameterTypeError(f"{kind} {name!r}: {which} must be a numba-compiled function "
+                                 f"(@njit), got {type(func).__name__}")
+    given = list(inspect.signature(py).parameters)
+    if len(given) != len(parameters):
+        raise ParameterError(f"{kind} {name!r}: {which} takes ({', '.join(given)}); expected "
+                             f"{len(parameters)} parameters ({', '.join(parameters)})")

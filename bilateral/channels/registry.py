@@ -28,7 +28,7 @@ from typing import NamedTuple
 import numpy as np
 
 from ..errors import ParameterError, ParameterTypeError
-from ..registry import Registry
+from ..registry import Registry, check_kernel
 from ..specs import Spec
 
 KERNEL_PARAMETERS = {"send": ("k", "buf", "cs", "packet", "ip", "fp"),
@@ -88,19 +88,6 @@ CHANNELS: Registry[Channel] = Registry("channel", "channel.kind")
 """Every registered channel model, by ``channel.kind``."""
 
 
-def _check_kernel(name: str, which: str, func) -> None:
-    import inspect
-
-    py = getattr(func, "py_func", None)
-    if py is None:
-        raise ParameterTypeError(f"channel {name!r}: {which} must be a numba-compiled function "
-                                 f"(@njit), got {type(func).__name__}")
-    expected = KERNEL_PARAMETERS[which]
-    if len(inspect.signature(py).parameters) != len(expected):
-        raise ParameterError(f"channel {name!r}: {which} must take {len(expected)} parameters "
-                             f"({', '.join(expected)})")
-
-
 def register_channel(channel: Channel, *, replace: bool = False) -> Channel:
     """Register a channel model; returns it.
 
@@ -113,8 +100,9 @@ def register_channel(channel: Channel, *, replace: bool = False) -> Channel:
     if not isinstance(channel, Channel):
         raise ParameterTypeError(f"register_channel: expected a Channel, got "
                                  f"{type(channel).__name__}")
-    _check_kernel(channel.name, "send", channel.send)
-    _check_kernel(channel.name, "receive", channel.receive)
+    check_kernel("channel", channel.name, "send", channel.send, KERNEL_PARAMETERS["send"])
+    check_kernel("channel", channel.name, "receive", channel.receive,
+                 KERNEL_PARAMETERS["receive"])
     if not (isinstance(channel.spec, type) and issubclass(channel.spec, ChannelSpec)):
         raise ParameterTypeError(f"channel {channel.name!r}: spec must be a subclass of "
                                  "ChannelSpec")

@@ -28,14 +28,13 @@ this registry (:mod:`bilateral.scenario`), and the compiled loop is specialised 
 
 from __future__ import annotations
 
-import inspect
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from ..errors import ParameterError, ParameterTypeError
-from ..registry import Registry
+from ..registry import Registry, check_kernel
 from ..specs import Spec
 from .layout import N_MASTER_STATE, N_SLAVE_STATE
 
@@ -97,18 +96,6 @@ CONTROLLER_PAIRS: Registry[ControllerPair] = Registry("controller pair", "contro
 """Every registered controller pair, by ``controllers.kind``."""
 
 
-def _check_step(pair: str, which: str, step) -> None:
-    py = getattr(step, "py_func", None)
-    if py is None:
-        raise ParameterTypeError(f"controller pair {pair!r}: {which} must be a numba-compiled "
-                                 f"function (@njit), got {type(step).__name__}")
-    params = list(inspect.signature(py).parameters)
-    if len(params) != len(STEP_PARAMETERS):
-        raise ParameterError(
-            f"controller pair {pair!r}: {which} takes ({', '.join(params)}); expected "
-            f"{len(STEP_PARAMETERS)} parameters ({', '.join(STEP_PARAMETERS)})")
-
-
 def register_controller_pair(pair: ControllerPair, *, replace: bool = False) -> ControllerPair:
     """Register a controller pair (and the tables it introduces); returns it.
 
@@ -123,8 +110,8 @@ def register_controller_pair(pair: ControllerPair, *, replace: bool = False) -> 
     if not isinstance(pair, ControllerPair):
         raise ParameterTypeError(f"register_controller_pair: expected a ControllerPair, got "
                                  f"{type(pair).__name__}")
-    _check_step(pair.name, "master_step", pair.master_step)
-    _check_step(pair.name, "slave_step", pair.slave_step)
+    check_kernel("controller pair", pair.name, "master_step", pair.master_step, STEP_PARAMETERS)
+    check_kernel("controller pair", pair.name, "slave_step", pair.slave_step, STEP_PARAMETERS)
     if not callable(pair.build):
         raise ParameterTypeError(f"controller pair {pair.name!r}: build must be callable")
     own = {}

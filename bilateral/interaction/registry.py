@@ -24,12 +24,11 @@ to its name) and ``docs``. The loop is compiled once per combination of parts.
 
 from __future__ import annotations
 
-import inspect
 from collections.abc import Callable
 from dataclasses import dataclass
 
 from ..errors import ParameterError, ParameterTypeError
-from ..registry import Registry
+from ..registry import Registry, check_kernel
 from ..specs import Spec
 
 
@@ -76,15 +75,6 @@ OPERATORS: Registry[Operator] = Registry("operator", "operator.kind")
 ENVIRONMENTS: Registry[Environment] = Registry("environment", "environment.kind")
 
 
-def _check_kernel(kind: str, name: str, which: str, func, n: int) -> None:
-    py = getattr(func, "py_func", None)
-    if py is None:
-        raise ParameterTypeError(f"{kind} {name!r}: {which} must be a numba-compiled function "
-                                 f"(@njit), got {type(func).__name__}")
-    if len(inspect.signature(py).parameters) != n:
-        raise ParameterError(f"{kind} {name!r}: {which} must take {n} parameters")
-
-
 def _check_spec(kind: str, name: str, spec, base) -> None:
     if not (isinstance(spec, type) and issubclass(spec, base)):
         raise ParameterTypeError(f"{kind} {name!r}: spec must be a subclass of {base.__name__}")
@@ -97,8 +87,8 @@ def register_operator(op: Operator, *, replace: bool = False) -> Operator:
     if not isinstance(op, Operator):
         raise ParameterTypeError(f"register_operator: expected an Operator, got "
                                  f"{type(op).__name__}")
-    _check_kernel("operator", op.name, "drive", op.drive, 2)
-    _check_kernel("operator", op.name, "force", op.force, 4)
+    check_kernel("operator", op.name, "drive", op.drive, ("t", "params"))
+    check_kernel("operator", op.name, "force", op.force, ("drive", "x", "xd", "params"))
     _check_spec("operator", op.name, op.spec, OperatorSpec)
     return OPERATORS.register(op, replace=replace)
 
@@ -115,6 +105,6 @@ def register_environment(env: Environment, *, replace: bool = False) -> Environm
     if not isinstance(env, Environment):
         raise ParameterTypeError(f"register_environment: expected an Environment, got "
                                  f"{type(env).__name__}")
-    _check_kernel("environment", env.name, "force", env.force, 4)
+    check_kernel("environment", env.name, "force", env.force, ("t", "x", "xd", "params"))
     _check_spec("environment", env.name, env.spec, EnvironmentSpec)
     return ENVIRONMENTS.register(env, replace=replace)

@@ -39,9 +39,8 @@ try:
 except OSError:
     reset = False
 trace = bilateral.simulate(sc)
-from bilateral.controllers import controller_pair
-from bilateral.loop import compiled_loop
-compiled = sum(compiled_loop(controller_pair("proposed")).stats.cache_misses.values()) > 0
+from bilateral.loop.assembly import loop_for
+compiled = sum(loop_for(sc).stats.cache_misses.values()) > 0
 print(json.dumps({"compiled_here": compiled, "duration_s": duration, "log_every": every, "status": trace.status,
                   "rows": trace.n_rows, "trace_MB": log_bytes(sc) / 1e6,
                   "rss_before_MB": rss_before,

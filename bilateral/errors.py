@@ -2,7 +2,8 @@
 
 Bad input raises a subclass of :class:`ValueError` or :class:`TypeError` whose message names the
 field, the value and what was expected, in one line. A simulation that fails numerically raises
-:class:`SimulationDiverged`, which carries what was computed before the failure.
+:class:`SimulationDiverged`, which carries what was computed before the failure. A result that
+cannot be written raises :class:`OutputError`.
 """
 
 from __future__ import annotations
@@ -50,6 +51,11 @@ class SimulationDiverged(BilateralError, RuntimeError):
         self.trace = trace
         self.time = time
         self.cause = cause
+
+
+class OutputError(BilateralError, OSError):
+    """A result could not be written: the message names the file or folder (never a temporary
+    name) and the reason. ``bilateral`` exits with status 4 for it."""
 
 
 class MissingDependencyError(BilateralError, ImportError):

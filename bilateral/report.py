@@ -5,15 +5,20 @@ Everything in the report is computed here from the runs; nothing is written by h
 
 from __future__ import annotations
 
-import shutil
+import json
 from pathlib import Path
 
 import numpy as np
 
 from .adaptation_study import adaptation_study
 from .errors import ScenarioError
-from .metrics import compute_metrics
-from .results import atomic_write_json, atomic_write_text, save_figure
+from .results import (
+    atomic_write_json,
+    atomic_write_text,
+    claim_out_dir,
+    remove_file,
+    save_figure,
+)
 from .run_outputs import write_run
 
 PAPER_FIGURES = (
@@ -45,30 +50,80 @@ def _bounded_verdict(trace) -> tuple[bool, str]:
                 + ("bounded" if ok else "growing"))
 
 
-def reproduce(out, force: bool = False) -> dict:
-    """Run the paper scenarios into ``out``; write figures, ``summary.json`` and ``report.md``."""
+FIGURE_FILES = tuple(f for _, _, f, _ in PAPER_FIGURES) + ("fig5_comparison.png",)
+"""The figures :func:`reproduce` writes at the top of its folder."""
+
+
+def _own_run(folder: Path, scenario) -> bool:
+    """Whether ``folder`` holds no run, or a run of ``scenario`` itself (as an interrupted
+    reproduction leaves it), so that replacing it loses nothing."""
+    metrics = folder / "metrics.json"
+    if not metrics.exists():
+        return True
+    try:
+        prov = json.loads(metrics.read_text(encoding="utf-8")).get("provenance")
+    except (OSError, ValueError, AttributeError):
+        return False
+    return isinstance(prov, dict) and prov.get("scenario_sha256") == scenario.sha256()
+
+
+def reproduce(out, force: bool = False, figures: bool = True) -> dict:
+    """Run the paper scenarios into ``out``; write figures, ``report.md`` and, last,
+    ``summary.json``.
+
+    ``out`` follows the policy of every command (``docs/cli.md``): a folder holding a complete
+    reproduction (``summary.json``) is replaced only with ``force``; one without it (new, or a
+    reproduction interrupted half-way) is taken as it is, the runs in it replaced. A run
+    subfolder (``paper-fig4/`` ...) holding another scenario's result is refused without
+    ``force``.
+
+    Parameters
+    ----------
+    out : str or Path
+        The folder.
+    force : bool
+        Replace a complete reproduction, and other results in the run subfolders.
+    figures : bool
+        Draw the figures; without them, every figure an earlier reproduction drew is removed
+        and the report says the figures were not drawn.
+
+    Returns
+    -------
+    dict
+        What ``summary.json`` holds: ``scenarios`` (name -> metrics) and ``adaptation_study``.
+
+    Raises
+    ------
+    ScenarioError
+        ``out`` is a file, holds a complete reproduction, or a run subfolder holds another
+        scenario's result, without ``force``.
+    OutputError
+        A file or folder cannot be written.
+    """
     from .plots import PLOTTERS
     from .scenario import load_scenario
     from .simulate import simulate
 
+    scenarios = {name: load_scenario(name) for name, *_ in PAPER_FIGURES}
     out = Path(out)
-    if out.exists() and not out.is_dir():
-        raise ScenarioError(f"--out {str(out)!r}: is a file; expected a folder")
-    if out.exists() and any(out.iterdir()) and not force:
-        raise ScenarioError(f"--out {str(out)!r}: is not empty; expected a new folder, or "
-                            "--force to replace an earlier reproduction")
-    out.mkdir(parents=True, exist_ok=True)
-    for child in ("report.md", "summary.json"):  # no old report beside new results
-        if (out / child).exists():
-            (out / child).unlink()
+    if out.is_dir() and not force and not (out / "summary.json").exists():
+        for name, scenario in scenarios.items():  # refuse before anything is removed
+            if not _own_run(out / name, scenario):
+                raise ScenarioError(
+                    f"--out {str(out)!r}: {name}/ holds another scenario's result "
+                    f"(metrics.json); expected a new or empty folder, or --force to replace it")
+    out = claim_out_dir(out, "summary.json", "a reproduction", force=force)
+    for child in ("report.md", *FIGURE_FILES):  # no old report or figure beside new results
+        remove_file(out / child)
     rows, traces = [], {}
     for name, kind, fig_name, caption in PAPER_FIGURES:
-        scenario = load_scenario(name)
+        scenario = scenarios[name]
         trace = simulate(scenario)
         traces[name] = trace
-        metrics = write_run(out / name, trace, figures=True, force=force).to_json_dict()
-        fig, _ = PLOTTERS[kind](trace, title=caption)
-        save_figure(fig, out / fig_name)
+        metrics = write_run(out / name, trace, figures=figures, force=True).to_json_dict()
+        if figures:
+            fig, _ = PLOTTERS[kind](trace, title=caption)
+            save_figure(fig, out / fig_name)
         bounded, words = _bounded_verdict(trace)
         rows.append((name, fig_name, caption, metrics, bounded, words))
 
@@ -77,7 +132,7 @@ def reproduce(out, force: bool = False) -> dict:
     from .stability import check_scenario
 
     extras = {
-        "fig5": fig5_comparison(out),  # the comparison against the model-based stand-in
+        "fig5": fig5_comparison(out, figures=figures),  # against the model-based stand-in
         "stability": {name: check_scenario(load_scenario(name)) for name, *_ in PAPER_FIGURES},
     }
 
@@ -87,9 +142,13 @@ def reproduce(out, force: bool = False) -> dict:
              "[the paper notes](../../docs/paper-notes.md) (`docs/paper-notes.md` in the "
              "repository).", ""]
     lines += ["## Figures", ""]
+    if not figures:
+        lines += ["Not drawn (`bilateral reproduce --no-figures`).", ""]
     for name, fig_name, caption, *_ in rows:
-        lines += [f"### {caption}", "", f"![{caption}]({fig_name})", "",
-                  f"Scenario `{name}`: parameters in [`{name}/scenario.toml`]({name}/scenario.toml),"
+        lines += [f"### {caption}", ""]
+        if figures:
+            lines += [f"![{caption}]({fig_name})", ""]
+        lines += [f"Scenario `{name}`: parameters in [`{name}/scenario.toml`]({name}/scenario.toml),"
                   f" full trace in [`{name}/trace.csv`]({name}/trace.csv).", ""]
     lines += ["## Parameters", "",
               "| scenario | mass error (m, s) | lambda | alpha_m | alpha_s | alpha_0 | "

@@ -16,7 +16,7 @@ from typing import Union
 import numpy as np
 from pydantic import BaseModel, ConfigDict, model_validator
 
-from .errors import ParameterError
+from .errors import ParameterError, ParameterTypeError
 from .validation import as_matrix3
 
 Vector3 = tuple[float, float, float]
@@ -30,18 +30,26 @@ def _strip(exc: ParameterError) -> str:
     return str(exc).split(": ", 1)[-1]
 
 
+def _floats(value) -> np.ndarray:
+    """``value`` as a float array; rows of unequal length are a ``ValueError`` that says so."""
+    try:
+        return np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        raise ValueError(f"expected numbers in rows of equal length, got {value!r}") from None
+
+
 def spd(value):
     """``value`` if it is a symmetric positive definite matrix (scalar, diagonal or 3x3)."""
     try:
         as_matrix3("value", value, spd=True)
-    except ParameterError as exc:
+    except (ParameterError, ParameterTypeError) as exc:
         raise ValueError(_strip(exc)) from None
     return value
 
 
 def vec3_or_scalar(value):
     """``value`` if it is a finite number or a finite list of 3."""
-    arr = np.asarray(value, dtype=float)
+    arr = _floats(value)
     if arr.ndim > 1 or (arr.ndim == 1 and arr.shape != (3,)):
         raise ValueError(f"expected a number or a list of 3, got shape {arr.shape}")
     if not np.all(np.isfinite(arr)):
@@ -51,7 +59,7 @@ def vec3_or_scalar(value):
 
 def finite(value):
     """``value`` if every number in it is finite."""
-    arr = np.asarray(value, dtype=float)
+    arr = _floats(value)
     if not np.all(np.isfinite(arr)):
         raise ValueError(f"expected finite values, got {value}")
     return value

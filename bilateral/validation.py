@@ -12,9 +12,12 @@ from .errors import ParameterError, ParameterTypeError
 
 
 def _short(value) -> str:
-    text = np.array2string(np.asarray(value), precision=6, separator=", ") if not isinstance(
-        value, str
-    ) else repr(value)
+    try:
+        text = np.array2string(np.asarray(value), precision=6, separator=", ") if not isinstance(
+            value, str
+        ) else repr(value)
+    except ValueError:  # rows of unequal length: no array to print
+        text = repr(value)
     text = " ".join(text.split())
     return text if len(text) <= 80 else text[:77] + "..."
 

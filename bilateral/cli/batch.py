@@ -1,4 +1,4 @@
-"""``bilateral batch SCENARIO... [--set K=V] [--sweep K=V1,V2,...] --out DIR``: many runs.
+"""``bilateral batch SCENARIO... [--set K=V] [--sweep K=V1,V2,...] [--out DIR]``: many runs.
 
 Every scenario given is combined with every point of the sweep grid (the Cartesian product of
 the ``--sweep`` keys); ``--set`` applies to all runs. The runs execute in compiled calls on
@@ -6,14 +6,17 @@ every core (:func:`bilateral.simulate_batch`), in chunks whose logged traces fit
 ``--max-memory`` (a run larger than that is a chunk of its own) and whose length is a multiple
 of the worker count where it can be; one metrics row per run goes to ``DIR/batch.csv``, in run
 order, and the runs' resolved settings to ``DIR/batch.json``. Both are written atomically,
-``batch.csv`` last.
+``batch.csv`` last; ``DIR`` defaults to ``results/batch-<name of the first scenario>``.
 
-Exit status: 0 when every run finished (diverged runs are results, marked in the ``status``
-column), 3 with ``--fail-on-divergence`` if any diverged, 2 for bad input.
+Output folder, ``--force`` and exit status follow the policy of every command
+(``docs/cli.md``): 0 when every run completed, 3 when any diverged (``batch.csv`` is written
+all the same, the diverged runs marked in its ``status`` column), 2 for bad input. More
+``--workers`` than cores are capped at the cores, with a warning.
 """
 
 from __future__ import annotations
 
+import argparse
 import csv
 import io
 import itertools
@@ -48,15 +51,18 @@ def register(sub) -> None:
                    help="override a value in every run, e.g. --set simulation.duration=5")
     p.add_argument("--sweep", action="append", default=[], metavar="KEY=V1,V2,...",
                    help=SWEEP_HELP)
-    p.add_argument("--out", required=True, help="results folder (batch.csv, batch.json)")
+    p.add_argument("--out", default=None, help="results folder (batch.csv, batch.json; "
+                   "default: results/batch-<name of the first scenario>)")
     p.add_argument("--workers", type=int, default=None,
-                   help="worker threads (default: every core)")
+                   help="worker threads (default and most: every core)")
     p.add_argument("--max-memory", type=float, default=DEFAULT_CHUNK_MB, metavar="MB",
                    help="memory for the logged traces of one chunk of runs [MB] "
                         f"(default {DEFAULT_CHUNK_MB:g}; see simulation.log_every)")
-    p.add_argument("--force", action="store_true", help="overwrite an earlier batch.csv")
-    p.add_argument("--fail-on-divergence", action="store_true",
-                   help="exit with status 3 if any run diverged")
+    p.add_argument("--force", action="store_true",
+                   help="replace a batch the results folder holds (batch.csv)")
+    # exit status 3 on divergence is the rule now; the option is accepted so that scripts
+    # written for earlier versions still run
+    p.add_argument("--fail-on-divergence", action="store_true", help=argparse.SUPPRESS)
     p.set_defaults(func=run)
 
 
@@ -150,11 +156,30 @@ def _row(index, source, point, keys, scenario, metrics) -> dict:
     return row
 
 
+def worker_count(asked: int | None) -> int:
+    """The worker threads for ``--workers asked``: every core if ``None``; more than the cores
+    are capped at the cores, with a warning (they would only take turns)."""
+    import warnings
+
+    from ..batch import default_workers
+    from ..errors import BilateralWarning
+
+    cores = default_workers()
+    if asked is None:
+        return cores
+    if asked > cores:
+        warnings.warn(f"--workers {asked}: this machine runs {cores} threads at once (its "
+                      f"cores); using {cores}", BilateralWarning, stacklevel=2)
+        return cores
+    return asked
+
+
 def run(args) -> int:
     from ..batch import simulate_batch
     from ..errors import ScenarioError
     from ..metrics import compute_metrics, provenance
-    from ..results import atomic_write_json, atomic_write_text
+    from ..results import atomic_write_json, atomic_write_text, claim_out_dir, remove_file
+    from .main import EXIT_DIVERGED, EXIT_OK
 
     sweeps = parse_sweeps(args.sweep)
     runs = build_runs(args.scenarios, args.overrides, sweeps)
@@ -162,18 +187,12 @@ def run(args) -> int:
         raise ScenarioError(f"--workers: expected an integer >= 1, got {args.workers}")
     if not args.max_memory > 0:
         raise ScenarioError(f"--max-memory: expected a value > 0 [MB], got {args.max_memory}")
-    out = Path(args.out)
-    if (out / "batch.csv").exists() and not args.force:
-        raise ScenarioError(f"--out {str(out)!r}: holds an earlier batch.csv; expected an empty "
-                            "folder or --force")
-    out.mkdir(parents=True, exist_ok=True)
-    if (out / "batch.csv").exists():
-        (out / "batch.csv").unlink()  # until this batch completes, the folder holds no result
+    workers = worker_count(args.workers)
+    out = claim_out_dir(args.out or f"results/batch-{runs[0][2].name}", "batch.csv", "a batch",
+                        force=args.force)
+    remove_file(out / "batch.json")  # until this batch completes, the folder holds no result
     keys = [k for k, _ in sweeps]
     rows, index = [], 0
-    from ..batch import default_workers
-
-    workers = min(args.workers or default_workers(), default_workers())
     for chunk in _chunks(runs, args.max_memory * 1e6, workers):
         traces = simulate_batch([sc for _, _, sc in chunk], workers=workers)
         for (source, point, scenario), trace in zip(chunk, traces):
@@ -199,6 +218,4 @@ def run(args) -> int:
     diverged = sum(1 for r in rows if r["status"] != "ok")
     print(f"batch: {len(rows)} runs, {len(rows) - diverged} ok, {diverged} diverged; "
           f"results in {out / 'batch.csv'}")
-    if diverged and args.fail_on_divergence:
-        return 3
-    return 0
+    return EXIT_DIVERGED if diverged else EXIT_OK

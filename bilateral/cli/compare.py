@@ -2,12 +2,10 @@
 several controller pairs on one scenario, at several mass uncertainties.
 
 Warnings (levels that replace the scenario's own ``mass_error``) are printed as one line each on
-stderr, ``bilateral: warning: ...``."""
+stderr, ``bilateral: warning: ...`` (:mod:`bilateral.cli.main`). Output folder, ``--force``,
+figures and exit status follow the policy of every command (``docs/cli.md``)."""
 
 from __future__ import annotations
-
-import sys
-import warnings
 
 
 def register(sub) -> None:
@@ -28,23 +26,16 @@ def register(sub) -> None:
                         "--set controllers.four_channel.c5=-1")
     p.add_argument("--no-figures", action="store_true", help="skip the PNG figures")
     p.add_argument("--force", action="store_true",
-                   help="overwrite a results folder that holds another comparison")
+                   help="replace a comparison the results folder holds (comparison.json)")
     p.set_defaults(func=run)
-
-
-def _one_line(message, category, filename, lineno, file=None, line=None) -> None:
-    print(f"bilateral: warning: {message}", file=sys.stderr)
 
 
 def run(args) -> int:
     from ..compare import compare
-    from ..errors import BilateralWarning
+    from .main import EXIT_DIVERGED, EXIT_OK
 
-    with warnings.catch_warnings():  # each warning as one line on stderr, as it happens
-        warnings.simplefilter("always", BilateralWarning)
-        warnings.showwarning = _one_line
-        result = compare(args.scenario, args.controllers, args.uncertainty, args.out,
-                         overrides=args.overrides, figures=not args.no_figures, force=args.force)
+    result = compare(args.scenario, args.controllers, args.uncertainty, args.out,
+                     overrides=args.overrides, figures=not args.no_figures, force=args.force)
     print(result["markdown"], end="")
     out = result["out"]
     bad = [f"{r['controller']} at u = {r['uncertainty']:g}" for r in result["rows"]
@@ -52,4 +43,4 @@ def run(args) -> int:
     print(f"wrote {out}/comparison.csv, comparison.md"
           + (", figures" if not args.no_figures else "")
           + (f"; diverged: {', '.join(bad)}" if bad else ""))
-    return 3 if bad else 0
+    return EXIT_DIVERGED if bad else EXIT_OK

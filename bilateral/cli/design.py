@@ -1,12 +1,16 @@
-"""``bilateral design --alpha-m A --alpha-s A --lambda L --delta D --uncertainty E --out F.toml``.
+"""``bilateral design --alpha-m A --alpha-s A --lambda L --delta D --uncertainty E [--out F.toml]``.
 
 Finds impedance and switching gains that satisfy every Section IV condition with margin, trading
-the ultimate bound against the tracking error (``--weight``), and writes a runnable scenario.
+the ultimate bound against the tracking error (``--weight``), and writes a runnable scenario
+(default ``results/<name>.toml``, ``<name>`` from ``--name``, else ``designed``). Values of
+``--base`` that the design replaces are named in one warning line. Output, ``--force`` and exit
+status follow the policy of every command (``docs/cli.md``).
 """
 
 from __future__ import annotations
 
 import math
+import warnings
 from pathlib import Path
 
 from .main import EXIT_OK
@@ -39,6 +43,14 @@ def _as_typed(exc):
     return exc
 
 
+def _options_named(message: str) -> str:
+    """A warning of :func:`~bilateral.stability.design.design_gains` with each setting named
+    in parentheses, ``(alpha_0)``, replaced by the option as typed, ``(--alpha-0)``."""
+    for field, option in OPTIONS.items():
+        message = message.replace(f"({field})", f"({option})")
+    return message
+
+
 def register(sub) -> None:
     p = sub.add_parser("design", help="find gains that satisfy the paper's stability conditions")
     p.add_argument("--alpha-m", type=_number, required=True, help="operator's gain alpha_m [N s/m]")
@@ -62,29 +74,37 @@ def register(sub) -> None:
                    help="scenario that supplies arms, simulation and adaptation "
                         "(default paper-fig4)")
     p.add_argument("--name", default=None, help="name of the written scenario (default: the "
-                   "file's stem)")
-    p.add_argument("--out", required=True, help="the scenario file to write (.toml)")
-    p.add_argument("--force", action="store_true", help="overwrite --out if it exists")
+                   "stem of --out, else 'designed')")
+    p.add_argument("--out", default=None, help="the scenario file to write (.toml; default "
+                   "results/<name>.toml)")
+    p.add_argument("--force", action="store_true", help="replace --out if it exists")
     p.set_defaults(func=run)
 
 
 def run(args) -> int:
-    from ..errors import ParameterError
+    from ..errors import BilateralWarning, ParameterError
     from ..results import atomic_write_text
     from ..stability.design import design_gains, design_toml, pareto_lines
     from ..stability.table import verdict_line
 
-    out = Path(args.out)
+    out = Path(args.out if args.out is not None else f"results/{args.name or 'designed'}.toml")
     if out.suffix != ".toml":
         raise ParameterError(f"--out: expected a file name ending in .toml, got {str(out)!r}")
+    if out.is_dir():
+        raise ParameterError(f"--out {str(out)!r}: is a folder; expected a .toml file")
     if out.exists() and not args.force:
-        raise ParameterError(f"--out: {str(out)!r} exists; expected a new file or --force")
-    try:
-        design = design_gains(args.alpha_m, args.alpha_s, args.lam, args.delta,
-                              args.uncertainty, args.alpha_0, args.frequency, args.weight,
-                              args.margin, base=args.base, name=args.name or out.stem)
-    except ParameterError as exc:
-        raise _as_typed(exc) from None
+        raise ParameterError(f"--out {str(out)!r}: exists; expected a new file, or --force to "
+                             "replace it")
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", BilateralWarning)
+        try:
+            design = design_gains(args.alpha_m, args.alpha_s, args.lam, args.delta,
+                                  args.uncertainty, args.alpha_0, args.frequency, args.weight,
+                                  args.margin, base=args.base, name=args.name or out.stem)
+        except ParameterError as exc:
+            raise _as_typed(exc) from None
+    for w in caught:  # again, with the options as typed, to the command's one-line handler
+        warnings.warn(_options_named(str(w.message)), w.category, stacklevel=1)
     atomic_write_text(out, design_toml(design))
     c, a = design.chosen, design.analysis
     g = c.gains

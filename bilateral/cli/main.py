@@ -1,8 +1,11 @@
 """Entry point of the ``bilateral`` command: parse, dispatch to a subcommand, map errors to
 exit statuses.
 
-Exit status: 0 ok, 1 a check failed (``bilateral check``), 2 bad input (one line naming the
-field), 3 the simulation failed numerically.
+Exit status (the policy of every command, ``docs/cli.md``): 0 ok, 1 a check failed
+(``bilateral check``), 2 bad input (one line naming the option or field), 3 a run diverged (its
+partial results are written and marked so), 4 a result could not be written (one line naming
+the file or folder), 130 interrupted. Every warning is one line on stderr,
+``bilateral: warning: ...``, printed once.
 
 Each subcommand lives in its own module of this package with two functions,
 ``register(subparsers)`` (adds its parser and sets ``func``) and the ``func`` it sets, which
@@ -14,13 +17,22 @@ from __future__ import annotations
 import argparse
 import importlib
 import sys
+import warnings
 
-from ..errors import BilateralError, ParameterError, ParameterTypeError, SimulationDiverged
+from ..errors import (
+    BilateralError,
+    OutputError,
+    ParameterError,
+    ParameterTypeError,
+    SimulationDiverged,
+)
 
 EXIT_OK = 0
 EXIT_CHECK_FAILED = 1
 EXIT_BAD_INPUT = 2
 EXIT_DIVERGED = 3
+EXIT_CANNOT_WRITE = 4
+EXIT_INTERRUPTED = 130
 
 SUBCOMMANDS = ["list_cmd", "run", "reproduce", "check", "design", "compare", "batch"]
 
@@ -88,10 +100,15 @@ def main(argv: list[str] | None = None) -> int:
         parser.print_help()
         return EXIT_BAD_INPUT
     try:
-        return int(args.func(args))
+        with warnings.catch_warnings():
+            _one_line_warnings()
+            return int(args.func(args))
     except SimulationDiverged as exc:
         print(f"bilateral: simulation failed: {exc}", file=sys.stderr)
         return EXIT_DIVERGED
+    except OutputError as exc:
+        print(f"bilateral: {exc}", file=sys.stderr)
+        return EXIT_CANNOT_WRITE
     except (ParameterError, ParameterTypeError, BilateralError) as exc:
         print(f"bilateral: error: {exc}", file=sys.stderr)
         return EXIT_BAD_INPUT
@@ -111,7 +128,24 @@ def main(argv: list[str] | None = None) -> int:
 def _interrupted() -> int:
     print("bilateral: interrupted; no partial result was left looking complete",
           file=sys.stderr)
-    return 130
+    return EXIT_INTERRUPTED
+
+
+def _one_line_warnings() -> None:
+    """Inside ``warnings.catch_warnings()``: every warning of ``bilateral`` (and any other) as
+    one line on stderr, each distinct message once, as it happens."""
+    seen = set()
+
+    def show(message, category, filename, lineno, file=None, line=None):
+        text = " ".join(str(message).split())
+        if text not in seen:
+            seen.add(text)
+            print(f"bilateral: warning: {text}", file=sys.stderr)
+
+    from ..errors import BilateralWarning
+
+    warnings.simplefilter("always", BilateralWarning)  # the filter of others stays as it is
+    warnings.showwarning = show
 
 
 def entry() -> None:  # console script

@@ -1,5 +1,8 @@
 """``bilateral run NAME_OR_FILE [--out DIR] [--set key=value ...] [--format FMT,...]``: simulate
-one scenario and write its results."""
+one scenario and write its results.
+
+Output folder, ``--force``, figures and exit status follow the policy of every command
+(``docs/cli.md``)."""
 
 from __future__ import annotations
 
@@ -20,7 +23,7 @@ def register(sub) -> None:
     p.add_argument("--no-trace", action="store_true",
                    help="write no trace file (metrics.json, scenario.toml and figures still)")
     p.add_argument("--force", action="store_true",
-                   help="overwrite a results folder that holds another scenario's result")
+                   help="replace a result the results folder holds (metrics.json)")
     p.add_argument("--resolved", action="store_true",
                    help="print the fully resolved scenario (TOML) and exit without running")
     p.set_defaults(func=run)
@@ -41,9 +44,10 @@ def run(args) -> int:
     if args.resolved:
         sys.stdout.write(scenario.to_toml())
         return 0
-    out = args.out or f"results/{scenario.name}"
     from ..results import prepare_out_dir
+    from .main import EXIT_DIVERGED, EXIT_OK
 
+    out = args.out or f"results/{scenario.name}"
     prepare_out_dir(out, scenario, force=args.force)  # refuse early, before simulating
     trace = simulate(scenario)
     metrics = write_run(out, trace, figures=not args.no_figures, force=True, formats=formats)
@@ -52,8 +56,8 @@ def run(args) -> int:
               f"last good state q_m = {[round(float(v), 6) for v in trace.last_state[0:3]]}, "
               f"q_s = {[round(float(v), 6) for v in trace.last_state[6:9]]}; partial results in {out} "
               "(metrics.json: status diverged)", file=sys.stderr)
-        return 3
+        return EXIT_DIVERGED
     e = metrics["rms_position_error"]
     print(f"{scenario.name}: ok, {metrics['steps']} steps, rms position error "
           f"[{e[0]:.3g}, {e[1]:.3g}, {e[2]:.3g}], results in {out}")
-    return 0
+    return EXIT_OK

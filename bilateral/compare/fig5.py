@@ -11,14 +11,14 @@ from .run import run_comparison
 from .tables import comparison_markdown, verdicts
 
 
-def fig5_comparison(out_dir) -> dict:
+def fig5_comparison(out_dir, figures: bool = True) -> dict:
     """The paper's Fig. 5: ``paper-fig5``, proposed pair against the model-based stand-in.
 
     Runs both at the scenario's own mass uncertainty (30 %), writes ``fig5_comparison.png``
-    (:func:`bilateral.compare.plot_fig5`) into ``out_dir`` and returns ``rows`` (as
-    :func:`bilateral.compare.run_comparison`), ``verdict`` (the dict of
-    :func:`bilateral.compare.verdicts`), ``figure`` (the file name) and ``markdown`` (the
-    table, the figure and the verdict in words, for ``report.md``).
+    (:func:`bilateral.compare.plot_fig5`; not with ``figures=False``) into ``out_dir`` and
+    returns ``rows`` (as :func:`bilateral.compare.run_comparison`), ``verdict`` (the dict of
+    :func:`bilateral.compare.verdicts`), ``figure`` (the file name, ``None`` without figures)
+    and ``markdown`` (the table, the figure and the verdict in words, for ``report.md``).
     """
     from ..scenario import load_scenario
 
@@ -26,10 +26,11 @@ def fig5_comparison(out_dir) -> dict:
     base = load_scenario("paper-fig5")
     u = float(base.master.mass_error)
     rows, traces = run_comparison(base, ("proposed", "model-based"), (u,))
-    fig, _ = plot_fig5({k: traces[(k, u)] for k in ("proposed", "model-based")},
-                       f"Fig. 5 — tracking error, proposed vs model-based stand-in (u = {u:g})")
-    out_dir.mkdir(parents=True, exist_ok=True)
-    save_figure(fig, out_dir / "fig5_comparison.png")
+    if figures:
+        fig, _ = plot_fig5({k: traces[(k, u)] for k in ("proposed", "model-based")},
+                           f"Fig. 5 — tracking error, proposed vs model-based stand-in "
+                           f"(u = {u:g})")
+        save_figure(fig, out_dir / "fig5_comparison.png")
     verdict = verdicts(rows)[0]
     if verdict["a_better"] is None:
         words = verdict["text"]
@@ -52,6 +53,8 @@ def fig5_comparison(out_dir) -> dict:
           "targets, inverse dynamics on the nominal model, no adaptation, no sliding mode; "
           "`docs/baselines.md`). Reproduce with `bilateral compare paper-fig5 --controllers "
           "proposed,model-based --uncertainty 0,0.15,0.3 --out results/fig5-compare`.\n\n"
-          + comparison_markdown(rows) + f"\n![Fig. 5 comparison](fig5_comparison.png)\n\n"
+          + comparison_markdown(rows)
+          + ("\n![Fig. 5 comparison](fig5_comparison.png)\n\n" if figures else "\n")
           + f"**{words}**\n")
-    return {"rows": rows, "verdict": verdict, "figure": "fig5_comparison.png", "markdown": md}
+    return {"rows": rows, "verdict": verdict, "figure": "fig5_comparison.png" if figures else None,
+            "markdown": md}

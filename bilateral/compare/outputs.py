@@ -13,7 +13,14 @@ from pathlib import Path
 
 from ..errors import ScenarioError
 from ..metrics import provenance
-from ..results import atomic_write_json, atomic_write_text, save_figure
+from ..results import (
+    _read_json_dict,
+    atomic_write_json,
+    atomic_write_text,
+    claim_out_dir,
+    remove_file,
+    save_figure,
+)
 from .figures import plot_overlay
 from .measure import METRICS
 from .run import run_scenarios
@@ -50,7 +57,7 @@ def _clear_outputs(out: Path, listed) -> list[str]:
                if p.is_file()}
     stale = sorted(n for n in present if _OWN_NAMES.fullmatch(n) or n in listed)
     for name in stale:
-        (out / name).unlink()
+        remove_file(out / name)
     return stale
 
 
@@ -65,9 +72,10 @@ def compare(source, controllers=None, uncertainties=DEFAULT_UNCERTAINTIES, out=N
     """Run :func:`bilateral.compare.run_comparison` and write its results into ``out`` (see
     :mod:`bilateral.compare`).
 
-    Before the runs, every file an earlier comparison wrote into ``out`` is removed,
-    ``comparison.json`` first (as ``bilateral run`` clears its folder): the figures of an
-    earlier comparison never stay beside a run with ``figures=False``, nor its tables and
+    A folder that holds a comparison (``comparison.json``) is replaced only with ``force``
+    (``docs/cli.md``). Before the runs, every file an earlier comparison wrote into ``out`` is
+    removed, ``comparison.json`` first (as ``bilateral run`` clears its folder): the figures of
+    an earlier comparison never stay beside a run with ``figures=False``, nor its tables and
     scenarios beside one with other controllers or levels. Other files are left alone.
 
     Parameters
@@ -85,7 +93,7 @@ def compare(source, controllers=None, uncertainties=DEFAULT_UNCERTAINTIES, out=N
     figures : bool
         Write the overlay figures.
     force : bool
-        Overwrite a folder that holds another comparison.
+        Replace a comparison that ``out`` holds.
 
     Returns
     -------
@@ -103,8 +111,9 @@ def compare(source, controllers=None, uncertainties=DEFAULT_UNCERTAINTIES, out=N
     ------
     ScenarioError
         Bad controller names, uncertainty levels (or two that agree to two decimals, which
-        would share their files) or scenario; ``out`` holding another comparison without
-        ``force``.
+        would share their files) or scenario; ``out`` holding a comparison without ``force``.
+    OutputError
+        A file or folder cannot be written (the message names it).
     """
     plan = plan_comparison(source, controllers, uncertainties, overrides, stacklevel=3)
     kinds, levels, scenarios, data, unused = (plan.kinds, plan.levels, plan.scenarios,
@@ -114,17 +123,13 @@ def compare(source, controllers=None, uncertainties=DEFAULT_UNCERTAINTIES, out=N
     out = Path(out if out is not None else f"results/compare-{data.get('name', 'custom')}")
     done = out / "comparison.json"
     listed = set()
-    if done.exists():
-        from ..results import _read_json_dict
-
+    if done.is_file():
         old = _read_json_dict(done) or {}
-        if old.get("config_sha256") != digest and not force:
-            raise ScenarioError(f"--out {str(out)!r}: holds another comparison; expected an "
-                                "empty folder, the same comparison, or --force")
         if isinstance(old.get("files"), list):
             listed = {n for n in old["files"] if isinstance(n, str)}
-        done.unlink()  # until the new comparison completes, the folder holds no complete one
-    out.mkdir(parents=True, exist_ok=True)
+    # a complete comparison is replaced only with force; comparison.json goes first, so until
+    # the new comparison completes the folder holds no complete one
+    out = claim_out_dir(out, "comparison.json", "a comparison", force=force)
     _clear_outputs(out, listed)  # no figure or table of an earlier comparison beside this one
 
     rows, traces = run_scenarios(scenarios, kinds, levels)

@@ -306,3 +306,17 @@ class MasterSpec(Spec):
         classmethod(lambda cls, v: spd(v)))
     _f = field_validator("gamma", "theta0", "theta_min", "theta_max")(
         classmethod(lambda cls, v: v if v is None else finite(v)))
+
+    @field_validator("gamma", "theta0", "theta_min", "theta_max")
+    @classmethod
+    def _shapes(cls, v, info):
+        # checked here, not only when the controller is built, so that the message names the
+        # full key (controllers.master.gamma)
+        try:
+            if info.field_name == "gamma":
+                _gamma_matrix(v)
+            elif v is not None:
+                as_array(info.field_name, v, (N_THETA,))
+        except ParameterError as exc:
+            raise ValueError(str(exc).split(": ", 1)[1]) from None
+        return v

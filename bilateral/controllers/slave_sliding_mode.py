@@ -21,16 +21,17 @@ with ``a_m`` the master's commanded acceleration received over the channel, and
 from __future__ import annotations
 
 import math
+import warnings
 from dataclasses import dataclass, field
 
 import numpy as np
 from numba import njit
-from pydantic import field_validator
+from pydantic import field_validator, model_validator
 from typing import Literal
 
 from ..specs import Matrix, Spec, VectorOrScalar, spd, vec3_or_scalar
 
-from ..errors import ParameterError
+from ..errors import BilateralWarning, ParameterError
 from ..robots.planar3r_kernels import N_THETA, arm_trig
 from ..robots.task_space_kernels import task_regressor_trig
 from ..validation import as_array, as_choice, as_matrix3
@@ -219,3 +220,14 @@ class SlaveSpec(Spec):
         if not math.isfinite(v) or v <= 0:
             raise ValueError(f"expected a finite value > 0, got {v}")
         return v
+
+    @model_validator(mode="after")
+    def _phi_read(self):
+        # legal but doubtful: sign switching reads no phi, so a phi other than the default
+        # was probably meant for the boundary layer
+        if self.switching == "sign" and self.phi != type(self).model_fields["phi"].default:
+            warnings.warn(f"controllers.slave.phi = {self.phi:g} is given with switching = "
+                          "\"sign\", which does not read it; set switching = \"saturation\" "
+                          "for a boundary layer of width phi, or remove phi",
+                          BilateralWarning, stacklevel=2)
+        return self

@@ -29,7 +29,7 @@ from ..interaction import ENVIRONMENTS, OPERATORS, EnvironmentSpec, OperatorSpec
 from ..errors import ParameterError, ScenarioError
 from .controllers import ControllersSpec, controllers_model
 from .dotted import set_dotted
-from .messages import format_error
+from .messages import format_errors
 from .toml_text import dumps_toml
 
 class ArmSpec(Spec):
@@ -67,6 +67,15 @@ class ArmSpec(Spec):
             raise ValueError(f"expected finite values > -1 (true masses = masses (1 + "
                              f"mass_error), one value or one per link), got {v}")
         return v
+
+    @model_validator(mode="after")
+    def _one_true_plant(self):
+        # true_masses replaces masses (1 + mass_error): given both, one would be ignored
+        if self.true_masses is not None and np.any(np.asarray(self.mass_error, float) != 0):
+            raise ValueError(f"true_masses: given together with mass_error = {self.mass_error} "
+                             "in the same table; expected one of the two (true_masses sets the "
+                             "true plant's masses, mass_error scales the nominal ones)")
+        return self
 
 
 MAX_INTEGRATOR_STEPS = 500_000_000
@@ -303,4 +312,4 @@ def validate_scenario(data: dict) -> Scenario:
     try:
         return Scenario.model_validate(data)
     except ValidationError as exc:
-        raise ScenarioError(format_error(exc.errors()[0], Scenario)) from None
+        raise ScenarioError(format_errors(exc.errors(), Scenario)) from None

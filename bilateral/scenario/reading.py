@@ -31,7 +31,8 @@ def read_source(name_or_path) -> tuple[dict, str]:
             raise ScenarioError(f"scenario: file {text_arg!r} does not exist; expected a TOML "
                                 f"file or one of {', '.join(builtin_names())}")
         try:
-            text = path.read_text(encoding="utf-8")
+            # utf-8-sig: a byte order mark, as some editors write, is skipped (tomllib rejects it)
+            text = path.read_text(encoding="utf-8-sig")
         except UnicodeDecodeError as exc:
             raise ScenarioError(f"scenario: {text_arg!r} is not UTF-8 text (byte {exc.start}); "
                                 "expected a TOML file") from None

@@ -22,7 +22,10 @@ For given ``alpha_m``, ``alpha_s``, a scalar ``lambda``, ``delta``, an operator 
    (:func:`~.sliding.required_gain`), at least :data:`K_G_MIN`: a common ``k_g`` when one
    suffices, else one per task axis;
 5. writes the base scenario with these gains, the interaction parameters and true plants
-   ``uncertainty`` heavier than the nominal model (the paper's set-up).
+   ``uncertainty`` heavier than the nominal model (the paper's set-up). The base's own
+   ``lambda``, ``alpha_0``, mass errors, true masses and controller kind are replaced; each one
+   that differs from what is written is named in one :class:`~bilateral.errors.BilateralWarning`
+   (:data:`REPLACED`).
 
 The trade-off is real: a stiffer slave (``K_ds``) shrinks the tracking error but makes the
 storage function more eccentric (``l_max(P_V)`` grows with ``K_ds``), which widens the level set
@@ -32,12 +35,14 @@ the ultimate bound is read from.
 from __future__ import annotations
 
 import itertools
+import json
 import math
+import warnings
 from dataclasses import dataclass, replace
 
 import numpy as np
 
-from ..errors import ParameterError
+from ..errors import BilateralWarning, ParameterError
 from ..validation import as_array
 from . import closed_loop as cl
 from .conditions import Analysis, StabilityGains, check_scenario, evaluate
@@ -55,6 +60,68 @@ K_DM_FRACTIONS = (0.125, 0.25, 0.5, 1.0)
 
 K_DS_STEPS = (1.0, 2.0, 4.0, 8.0, 16.0, 32.0, 64.0)
 """Candidate ``K_ds = lambda D_s + c / lambda`` with ``c = (1 + margin) x`` these [N/m]."""
+
+
+REPLACED = {
+    "interaction.lambda": "lambda",
+    "interaction.alpha_0.amplitude": "alpha_0",
+    "interaction.alpha_0.frequency": "frequency",
+    "interaction.alpha_0.phase": "the design's alpha_0 is A sin(w t)",
+    "interaction.alpha_0.bias": "the design's alpha_0 is A sin(w t)",
+    "master.mass_error": "uncertainty",
+    "slave.mass_error": "uncertainty",
+    "master.true_masses": "uncertainty",
+    "slave.true_masses": "uncertainty",
+    "controllers.kind": "the design is for the proposed pair",
+}
+"""Values of the base scenario that :func:`design_gains` replaces without being its result
+(the gains) or one of its required settings (``alpha_m``, ``alpha_s``), each with the setting
+that supplies the new value (or why it is fixed)."""
+
+
+def _dotted(data: dict, key: str):
+    for part in key.split("."):
+        data = data.get(part) if isinstance(data, dict) else None
+    return data
+
+
+def _same(a, b) -> bool:
+    if a is None or b is None or isinstance(a, str) or isinstance(b, str):
+        return a == b
+    x, y = np.asarray(a, float), np.asarray(b, float)
+    try:
+        x, y = np.broadcast_arrays(x, y)
+    except ValueError:
+        return False
+    return bool(np.array_equal(x, y))
+
+
+def _shown(v) -> str:
+    if v is None:
+        return "unset"
+    if isinstance(v, str):
+        return repr(v)
+    if isinstance(v, (list, tuple)):
+        return json.dumps([_shown(x) if isinstance(x, list) else float(f"{x:.6g}") for x in v])
+    return f"{v:g}"
+
+
+def replaced_values(base, scenario) -> list[tuple[str, object, object, str]]:
+    """The values of :data:`REPLACED` on which ``scenario`` differs from ``base``:
+    ``(dotted key, base value, new value, what supplies it)``."""
+    old, new = base.resolved(), scenario.resolved()
+    out = []
+    for key, source in REPLACED.items():
+        a, b = _dotted(old, key), _dotted(new, key)
+        if not _same(a, b):
+            out.append((key, a, b, source))
+    return out
+
+
+def replaced_message(replaced, base_name: str) -> str:
+    """The one-line warning for :func:`replaced_values`."""
+    items = ", ".join(f"{k} = {_shown(a)} by {_shown(b)} ({src})" for k, a, b, src in replaced)
+    return f"design: replaces values of the base scenario {base_name!r}: {items}"
 
 
 @dataclass(frozen=True, eq=False)
@@ -217,6 +284,13 @@ def design_gains(alpha_m: float, alpha_s: float, lam: float = 1.0, delta: float 
     ParameterError
         A setting out of range, or no gain of the grid satisfies every condition (the message
         names the condition that fails most often).
+
+    Warns
+    -----
+    BilateralWarning
+        One, naming every value of ``base`` that the design replaces with another
+        (:data:`REPLACED`: ``lambda``, ``alpha_0``, mass errors, true masses, controller kind);
+        pass the base's values as the settings to keep them.
     """
     from ..scenario import Scenario, load_scenario
 
@@ -286,6 +360,9 @@ def design_gains(alpha_m: float, alpha_s: float, lam: float = 1.0, delta: float 
     from .sliding import required_gain
 
     scenario = base.replace(**overrides)
+    replaced = replaced_values(base, scenario)
+    if replaced:
+        warnings.warn(replaced_message(replaced, base.name), BilateralWarning, stacklevel=2)
     k = required_gain(scenario, margin, uncertainty=eps, k_min=K_G_MIN, digits=2).tolist()
     k_g = k[0] if k[0] == k[1] == k[2] else k
     scenario = scenario.replace(**{"controllers.slave.k_g": k_g})

@@ -40,14 +40,15 @@ def test_cli_compare_writes_table_figures_and_scenarios(tmp_path, capsys):
     assert "Proposed against the model-based stand-in" in md
     done = json.loads((out / "comparison.json").read_text(encoding="utf-8"))
     assert len(done["rows"]) == 10 and done["provenance"]["scenario"] == "paper-fig5"
-    # the same comparison again may reuse the folder; another one may not, unless --force
-    assert main(["compare", "paper-fig5", "--controllers", ",".join(CONTROLLER_KINDS),
-                 "--uncertainty", "0,0.3", "--out", str(out), "--no-figures", *SHORT]) == 0
-    capsys.readouterr()
+    # neither the same comparison nor another replaces it, unless --force (docs/cli.md)
+    same = ["compare", "paper-fig5", "--controllers", ",".join(CONTROLLER_KINDS),
+            "--uncertainty", "0,0.3", "--out", str(out), "--no-figures", *SHORT]
+    assert main(same) == 2
+    assert "holds a comparison (comparison.json)" in capsys.readouterr().err
     other = ["compare", "paper-fig5", "--controllers", "proposed", "--uncertainty", "0",
              "--out", str(out), "--no-figures", *SHORT]
     assert main(other) == 2
-    assert "holds another comparison" in capsys.readouterr().err
+    assert "holds a comparison (comparison.json)" in capsys.readouterr().err
     assert main(other + ["--force"]) == 0
 
 
@@ -128,6 +129,6 @@ def test_compare_validates_tables_of_controllers_not_compared():
     from bilateral.compare import run_comparison
     from bilateral.errors import ScenarioError
 
-    with pytest.raises(ScenarioError, match="controllers.four_channel: input should be a valid "
-                                            "dictionary"):
+    with pytest.raises(ScenarioError, match=r"controllers.four_channel: expected a table "
+                                            r"\(\[controllers.four_channel\]\), got 3"):
         run_comparison("paper-fig5", "proposed", "0", overrides={"controllers.four_channel": 3})

@@ -133,7 +133,7 @@ def test_no_figures_leaves_no_figure_of_an_earlier_comparison(tmp_path, capsys):
     assert main(args) == 0
     assert "tracking_error_u0.30.png" in _files(out)
     (out / "notes.txt").write_text("mine")  # not compare's: stays
-    assert main(args + ["--no-figures"]) == 0
+    assert main(args + ["--no-figures", "--force"]) == 0
     capsys.readouterr()
     assert _files(out) == ["comparison.csv", "comparison.json", "comparison.md", "notes.txt",
                            "scenarios/model-based_u0.00.toml", "scenarios/model-based_u0.30.toml",

@@ -6,13 +6,17 @@ from bilateral import compute_metrics, load_scenario, simulate
 from bilateral.cli.main import main
 
 
-def test_reproduce_refuses_a_non_empty_folder(tmp_path, capsys):
+def test_reproduce_refuses_a_complete_reproduction(tmp_path, capsys):
+    # summary.json, written last, marks a complete reproduction (docs/cli.md); a folder
+    # without it is an interrupted one, rerun in place (tests/cli/test_policy.py)
     out = tmp_path / "rep"
     out.mkdir()
     (out / "report.md").write_text("# OLD REPORT\n")
+    (out / "summary.json").write_text("{}\n")
     assert main(["reproduce", "--out", str(out)]) == 2
-    assert "not empty" in capsys.readouterr().err
+    assert "holds a reproduction (summary.json)" in capsys.readouterr().err
     assert (out / "report.md").read_text() == "# OLD REPORT\n"  # untouched
+    assert (out / "summary.json").read_text() == "{}\n"
 
 
 def test_chattering_index_needs_every_tick():

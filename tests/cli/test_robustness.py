@@ -122,13 +122,13 @@ def test_results_are_readable_by_others(tmp_path):
 
 
 @pytest.mark.parametrize("content", ["[1, 2]", '{"provenance": "x"}', "not json"])
-def test_malformed_old_metrics_is_another_scenario(tmp_path, content, capsys):
+def test_malformed_old_metrics_is_a_result_too(tmp_path, content, capsys):
     out = tmp_path / "m"
     out.mkdir()
     (out / "metrics.json").write_text(content)
     assert main(["run", "paper-fig4", "--out", str(out), "--no-figures",
                  "--set", "simulation.duration=0.5"]) == 2
-    assert "another scenario" in capsys.readouterr().err
+    assert "holds an unreadable result (metrics.json)" in capsys.readouterr().err
 
 
 def test_non_utf8_scenario_file(tmp_path, capsys):

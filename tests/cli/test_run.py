@@ -49,13 +49,13 @@ def test_trace_csv_is_bit_identical_across_runs(tmp_path):
     assert (tmp_path / "a" / "trace.csv").read_bytes() == (tmp_path / "b" / "trace.csv").read_bytes()
 
 
-def test_refuses_to_overwrite_another_scenario(tmp_path, capsys):
+def test_refuses_to_overwrite_a_result(tmp_path, capsys):
     out = str(tmp_path / "r")
     assert main(["run", "paper-fig4", "--out", out, "--no-figures", *SHORT]) == 0
     assert main(["run", "paper-fig7", "--out", out, "--no-figures", *SHORT]) == 2
-    assert "another scenario" in capsys.readouterr().err
-    # the same scenario may be rerun; --force overrides
-    assert main(["run", "paper-fig4", "--out", out, "--no-figures", *SHORT]) == 0
+    assert "holds the result of paper-fig4 (metrics.json)" in capsys.readouterr().err
+    # nor the same scenario's (docs/cli.md: one rule for every command); --force replaces it
+    assert main(["run", "paper-fig4", "--out", out, "--no-figures", *SHORT]) == 2
     assert main(["run", "paper-fig7", "--out", out, "--no-figures", "--force", *SHORT]) == 0
 
 

@@ -71,7 +71,8 @@ def test_unknown_format_is_bad_input_before_simulating(tmp_path, capsys):
 def test_a_rerun_removes_trace_files_of_other_formats(tmp_path):
     out = tmp_path / "r"
     assert main(["run", "paper-fig4", "--out", str(out), *SHORT, "--format", "npz,mat"]) == 0
-    assert main(["run", "paper-fig4", "--out", str(out), *SHORT, "--format", "parquet"]) == 0
+    assert main(["run", "paper-fig4", "--out", str(out), *SHORT, "--format", "parquet",
+                 "--force"]) == 0
     assert sorted(p.name for p in out.iterdir()) == ["metrics.json", "scenario.toml",
                                                     "trace.parquet"]
 

@@ -61,13 +61,15 @@ def test_small_memory_budget_splits_into_chunks(tmp_path):
         [{k: v for k, v in r.items() if k not in drop} for r in rb]
 
 
-def test_diverged_runs_are_rows_and_optionally_fail(tmp_path, capsys):
+def test_diverged_runs_are_rows_and_status_3(tmp_path, capsys):
+    # a diverged run exits 3 from every command (docs/cli.md); batch.csv is written all the same
     argv = ["batch", "paper-fig4", "--set", "simulation.duration=1.0", "--sweep",
             "interaction.alpha_s=1,-10", "--out", str(tmp_path / "d")]
-    assert main(argv) == 0
+    assert main(argv) == 3
     rows = _rows(tmp_path / "d" / "batch.csv")
     assert [r["status"] for r in rows] == ["ok", "diverged"]
     assert "singularity" in rows[1]["cause"] and float(rows[1]["t_fail"]) == 0.794
+    # the option of earlier versions is still accepted, and changes nothing
     assert main([*argv, "--force", "--fail-on-divergence"]) == 3
     assert "1 diverged" in capsys.readouterr().out
 
@@ -76,7 +78,7 @@ def test_refuses_to_overwrite(tmp_path, capsys):
     out = tmp_path / "o"
     assert main(["batch", "paper-fig4", *SHORT, "--out", str(out)]) == 0
     assert main(["batch", "paper-fig4", *SHORT, "--out", str(out)]) == 2
-    assert "holds an earlier batch.csv" in capsys.readouterr().err
+    assert "holds a batch (batch.csv)" in capsys.readouterr().err
     assert main(["batch", "paper-fig4", *SHORT, "--out", str(out), "--force"]) == 0
 
 

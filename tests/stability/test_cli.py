@@ -118,7 +118,7 @@ def test_design_writes_a_runnable_scenario(tmp_path, capsys):
     # refuses to overwrite without --force
     status, _, err = _run(capsys, ["design", "--alpha-m", "2", "--alpha-s", "1", "--out",
                                    str(out_file)])
-    assert status == 2 and "exists; expected a new file or --force" in err
+    assert status == 2 and "exists; expected a new file, or --force to replace it" in err
 
 
 @pytest.mark.parametrize("argv, words", [
@@ -178,5 +178,5 @@ def test_design_run_raises_on_bad_out(tmp_path):
         run(args)
     (tmp_path / "y.toml").write_text("", encoding="utf-8")
     args = Namespace(out=str(tmp_path / "y.toml"), force=False)
-    with pytest.raises(ParameterError, match="exists; expected a new file or --force"):
+    with pytest.raises(ParameterError, match="exists; expected a new file, or --force"):
         run(args)

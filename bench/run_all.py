@@ -234,7 +234,9 @@ def render(r: dict, command: str) -> str:
     w("## Start-up")
     w("")
     w("`bench/startup.py`, fresh processes; cold = empty `NUMBA_CACHE_DIR`, warm = median of "
-      "the runs after it.")
+      "the runs after it. The cold start is what every run would pay if its cache folder could "
+      "not be written: such a folder is replaced by a private one under the system's "
+      "temporary folder, with one warning line ([cli.md](cli.md#the-compiled-code-cache)).")
     w("")
     w("| command | cold [s] | warm [s] | target warm / cold [s] |")
     w("| --- | ---: | ---: | --- |")

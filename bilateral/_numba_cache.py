@@ -41,10 +41,8 @@ def unusable(folder: str) -> str | None:
     it must be a folder this process may list, read and write."""
     try:
         os.makedirs(folder, exist_ok=True)
-    except OSError as exc:
+    except OSError as exc:  # a file of that name ("File exists"), a file above it, ...
         return exc.strerror or str(exc)
-    if not os.path.isdir(folder):
-        return "not a folder"
     if not os.access(folder, os.R_OK | os.W_OK | os.X_OK):
         return "no permission to read and write it"
     return None

@@ -75,7 +75,46 @@ CASES = [
      ["master.qd0", "max_joint_speed"]),
     ("override no equals", None, ["simulation.duration"], ["key=value"]),
     ("override into value", None, ["simulation.dt.x=1"], ["simulation.dt.x", "not a table"]),
+    # what a field takes, in the scenario's words, never a union member (K_d.float) or a class
+    ("matrix of a string", None, ['controllers.master.K_d="x"'],
+     ['controllers.master.K_d: expected a number, a list of numbers or a matrix (a list of '
+      'lists of numbers), got "x"']),
+    ("vector of a string", None, ['master.mass_error="x"'],
+     ['master.mass_error: expected a number or a list of numbers, got "x"']),
+    ("table as a number", None, ["simulation=3"],
+     ["simulation: expected a table ([simulation]), got 3"]),
+    ("nested table as a string", None, ['interaction.alpha_0="x"'],
+     ['interaction.alpha_0: expected a table ([interaction.alpha_0]), got "x"']),
+    ("short list of 3", "[master]\nmasses = [1, 2]\n", [],
+     ["master.masses: expected a list of 3 numbers, got [1, 2]"]),
+    ("ragged matrix", None, ["controllers.master.gamma=[[1, 2], [3]]"],
+     ["controllers.master.gamma: expected numbers in rows of equal length"]),
+    # gamma and theta0 are checked with the scenario, so the message has the full key path
+    ("indefinite gamma", None, ["controllers.master.gamma=-1"],
+     ["controllers.master.gamma: expected a symmetric positive definite 6x6 matrix"]),
+    ("gamma of 2", None, ["controllers.master.gamma=[1, 2]"],
+     ["controllers.master.gamma: expected shape (6,), got shape (2,)"]),
+    ("theta0 of 2", None, ["controllers.master.theta0=[1, 2]"],
+     ["controllers.master.theta0: expected shape (6,), got shape (2,)"]),
+    # a key of another table says where it belongs
+    ("top-level key of a table", "duration = 5.0\n", [],
+     ["duration: unknown key at the top level; duration belongs in [simulation]: write "
+      "simulation.duration"]),
+    ("key of a sibling table", "[simulation]\nalpha_m = 2.0\n", [],
+     ["simulation.alpha_m: unknown key at [simulation]; alpha_m belongs in [interaction]: "
+      "write interaction.alpha_m"]),
+    ("key of two tables", None, ["controllers.K_d=3"],
+     ["K_d belongs in [controllers.master] or [controllers.slave]: write controllers.master.K_d "
+      "or controllers.slave.K_d"]),
+    ("key of a table selected by kind", None, ["environment.alpha_s=1"],
+     ["environment.alpha_s: unknown key for kind = 'paper'; alpha_s belongs in [interaction]"]),
+    # one true plant: true_masses and a mass_error would leave one of them ignored
+    ("true_masses with mass_error", "[master]\ntrue_masses = [1.3, 1.3, 1.3]\nmass_error = 0.3\n",
+     [], ["master.true_masses: given together with mass_error = 0.3", "expected one of the two"]),
 ]
+
+INTERNALS = ("Spec", ".float", "list[", "dictionary or instance", "inhomogeneous", "value:")
+"""Words of the code, not of the scenario file, that no message may show."""
 
 
 def _run(tmp_path, toml, overrides, capsys):
@@ -100,6 +139,8 @@ def test_bad_input_is_one_clear_line(case, toml, overrides, words, tmp_path, cap
     assert "Traceback" not in cap.err
     for word in words:
         assert word in lines[0], (word, lines[0])
+    for word in INTERNALS:
+        assert word not in lines[0], (word, lines[0])
     assert not (tmp_path / "out" / "metrics.json").exists()
 
 

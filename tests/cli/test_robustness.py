@@ -138,6 +138,14 @@ def test_non_utf8_scenario_file(tmp_path, capsys):
     assert "not UTF-8" in capsys.readouterr().err
 
 
+def test_a_byte_order_mark_is_skipped(tmp_path, capsys):
+    # some editors start a UTF-8 file with U+FEFF; it is not TOML, and not the user's mistake
+    good = tmp_path / "bom.toml"
+    good.write_bytes(b"\xef\xbb\xbf" + b'name = "bom"\n[simulation]\nduration = 0.2\n')
+    assert main(["run", str(good), "--resolved"]) == 0
+    assert 'name = "bom"' in capsys.readouterr().out
+
+
 def test_folder_as_scenario_and_builtin_shadowing(tmp_path, capsys, monkeypatch):
     monkeypatch.chdir(tmp_path)
     (tmp_path / "paper-fig4").mkdir()  # a folder named like a built-in does not shadow it

@@ -70,9 +70,10 @@ def register(sub) -> None:
                    help="0: smallest ultimate bound, 1: smallest tracking error (default 0.5)")
     p.add_argument("--margin", type=_number, default=0.1,
                    help="relative margin of every condition (default 0.1)")
-    p.add_argument("--base", default="paper-fig4",
+    p.add_argument("--base", default=None,
                    help="scenario that supplies arms, simulation and adaptation "
-                        "(default paper-fig4)")
+                        "(default paper-fig4); its values the design replaces are named in a "
+                        "warning")
     p.add_argument("--name", default=None, help="name of the written scenario (default: the "
                    "stem of --out, else 'designed')")
     p.add_argument("--out", default=None, help="the scenario file to write (.toml; default "

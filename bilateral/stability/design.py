@@ -23,9 +23,9 @@ For given ``alpha_m``, ``alpha_s``, a scalar ``lambda``, ``delta``, an operator 
    suffices, else one per task axis;
 5. writes the base scenario with these gains, the interaction parameters and true plants
    ``uncertainty`` heavier than the nominal model (the paper's set-up). The base's own
-   ``lambda``, ``alpha_0``, mass errors, true masses and controller kind are replaced; each one
-   that differs from what is written is named in one :class:`~bilateral.errors.BilateralWarning`
-   (:data:`REPLACED`).
+   ``lambda``, ``alpha_0``, mass errors, true masses and controller kind are replaced; for a
+   base given, each one that differs from what is written is named in one
+   :class:`~bilateral.errors.BilateralWarning` (:data:`REPLACED`).
 
 The trade-off is real: a stiffer slave (``K_ds``) shrinks the tracking error but makes the
 storage function more eccentric (``l_max(P_V)`` grows with ``K_ds``), which widens the level set
@@ -242,7 +242,7 @@ def _pareto(cands: list) -> list:
 def design_gains(alpha_m: float, alpha_s: float, lam: float = 1.0, delta: float = 0.5,
                  uncertainty: float = 0.3, alpha_0: float = 1.0, frequency: float = 1.0,
                  weight: float = 0.5, margin: float = 0.1, M_dm: float = 1.0,
-                 M_ds: float = 1.0, base="paper-fig4", name: str = "designed") -> Design:
+                 M_ds: float = 1.0, base=None, name: str = "designed") -> Design:
     """Find gains that satisfy every Section IV condition with margin.
 
     Parameters
@@ -270,8 +270,9 @@ def design_gains(alpha_m: float, alpha_s: float, lam: float = 1.0, delta: float 
         condition.
     M_dm, M_ds : float
         Target inertias [kg], > 0.
-    base : str or Path or Scenario
-        Scenario that supplies everything else (arms, simulation, adaptation).
+    base : str or Path or Scenario, optional
+        Scenario that supplies everything else (arms, simulation, adaptation); default
+        ``paper-fig4``.
     name : str
         Name of the written scenario.
 
@@ -288,11 +289,12 @@ def design_gains(alpha_m: float, alpha_s: float, lam: float = 1.0, delta: float 
     Warns
     -----
     BilateralWarning
-        One, naming every value of ``base`` that the design replaces with another
+        One, naming every value of a ``base`` given that the design replaces with another
         (:data:`REPLACED`: ``lambda``, ``alpha_0``, mass errors, true masses, controller kind);
-        pass the base's values as the settings to keep them.
+        pass the base's values as the settings to keep them. The default base is a source of
+        arms and simulation settings only: its values are replaced without a word.
     """
-    from ..scenario import Scenario, load_scenario
+    from ..scenario import Scenario, load_scenario, validate_scenario
 
     alpha_m = _scalar("alpha_m", alpha_m, 0.0, lo_open=True)
     alpha_s = _scalar("alpha_s", alpha_s)
@@ -305,7 +307,9 @@ def design_gains(alpha_m: float, alpha_s: float, lam: float = 1.0, delta: float 
     margin = _scalar("margin", margin, 0.0, 1.0, hi_open=True)
     M_dm = _scalar("M_dm", M_dm, 0.0, lo_open=True)
     M_ds = _scalar("M_ds", M_ds, 0.0, lo_open=True)
-    base = base if isinstance(base, Scenario) else load_scenario(base)
+    base_given = base is not None
+    base = base if isinstance(base, Scenario) else load_scenario(
+        base if base_given else "paper-fig4")
 
     sup_a0 = amp * math.sqrt(3.0)  # ||(A, A, A)||: the three axes peak together
     passive = amp == 0
@@ -359,8 +363,13 @@ def design_gains(alpha_m: float, alpha_s: float, lam: float = 1.0, delta: float 
                                 f"uncertainty = {eps:g}, weight = {weight:g})"}
     from .sliding import required_gain
 
-    scenario = base.replace(**overrides)
-    replaced = replaced_values(base, scenario)
+    start = base
+    if base.controllers.kind != "proposed":  # its tables are another pair's: start afresh
+        data = base.resolved()
+        data["controllers"] = {"kind": "proposed"}
+        start = validate_scenario(data)
+    scenario = start.replace(**overrides)
+    replaced = replaced_values(base, scenario) if base_given else []
     if replaced:
         warnings.warn(replaced_message(replaced, base.name), BilateralWarning, stacklevel=2)
     k = required_gain(scenario, margin, uncertainty=eps, k_min=K_G_MIN, digits=2).tolist()

@@ -132,3 +132,28 @@ def test_design_given_the_base_values_does_not_warn(tmp_path, capsys):
                  str(tmp_path / "mine.toml"), "--alpha-0", "0.5", "--uncertainty", "0.1",
                  "--out", str(tmp_path / "d.toml")]) == 0
     assert capsys.readouterr().err == ""
+
+
+def test_design_on_the_default_base_does_not_warn():
+    # the default base only supplies arms and simulation settings: nothing of the user's is
+    # replaced, whatever alpha_0 and uncertainty are asked for
+    from bilateral.stability.design import design_gains
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", BilateralWarning)
+        d = design_gains(2.0, 1.0, alpha_0=0.0, uncertainty=0.1)
+    assert d.scenario.interaction.alpha_0.amplitude == 0.0
+
+
+def test_design_on_a_base_of_another_controller_pair(tmp_path, capsys):
+    # the base's tables belong to another pair: the design starts from the proposed pair's
+    # defaults, and says that it replaced the kind
+    (tmp_path / "pp.toml").write_text('name = "pp"\n[controllers]\nkind = "position-position"\n'
+                                      "[master]\nmass_error = 0.3\n[slave]\nmass_error = 0.3\n")
+    assert main(["design", "--alpha-m", "2", "--alpha-s", "1", "--base",
+                 str(tmp_path / "pp.toml"), "--out", str(tmp_path / "d.toml")]) == 0
+    err = capsys.readouterr().err
+    assert err == ("bilateral: warning: design: replaces values of the base scenario 'pp': "
+                   "controllers.kind = 'position-position' by 'proposed' (the design is for the "
+                   "proposed pair)\n")
+    assert load_scenario(tmp_path / "d.toml").controllers.kind == "proposed"

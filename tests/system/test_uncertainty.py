@@ -22,9 +22,13 @@ def test_per_link_mass_error():
     assert arms.nominal.masses == (1.0, 1.0, 1.0)
 
 
-def test_true_masses_override_the_error():
-    s = load_scenario("paper-fig4", {"master.true_masses": [2, 2, 2], "master.mass_error": 0.5})
+def test_true_masses_replace_the_error():
+    s = load_scenario("paper-fig4", {"master.true_masses": [2, 2, 2], "master.mass_error": 0.0})
     assert build_arm(s.master).true.masses == (2.0, 2.0, 2.0)
+    # given with a mass_error, one of the two would be ignored: refused (docs/cli.md)
+    with pytest.raises(ScenarioError, match=r"^master\.true_masses: given together with "
+                                            r"mass_error = 0\.5"):
+        load_scenario("paper-fig4", {"master.true_masses": [2, 2, 2], "master.mass_error": 0.5})
 
 
 @pytest.mark.parametrize("bad", [-1.0, [0.1, -1.2, 0.0], [0.1, 0.2]])

@@ -166,9 +166,10 @@ def prepare_out_dir(out, scenario=None, force: bool = False) -> Path:
     """Create ``out`` for a run and clear the previous run's files.
 
     A folder holding a run's result (``metrics.json``) is refused (``ScenarioError``) unless
-    ``force``, whichever scenario it holds (``docs/cli.md``). Every file an earlier run wrote
-    is removed, ``metrics.json`` first, so until the new run completes the folder holds nothing
-    that looks like a result; other files are left alone.
+    ``force``, whichever scenario it holds (``docs/cli.md``); the rows an interrupted run kept
+    (``"status": "interrupted"``) are no complete result, and are replaced without ``force``.
+    Every file an earlier run wrote is removed, ``metrics.json`` first, so until the new run
+    completes the folder holds nothing that looks like a result; other files are left alone.
 
     Parameters
     ----------
@@ -183,7 +184,8 @@ def prepare_out_dir(out, scenario=None, force: bool = False) -> Path:
     metrics = out / "metrics.json"
     old = _read_json_dict(metrics) if metrics.is_file() else None
     what = _run_in(metrics) if metrics.is_file() else "a result"
-    out = claim_out_dir(out, "metrics.json", what, force=force)
+    interrupted = bool(old) and old.get("status") == "interrupted"
+    out = claim_out_dir(out, "metrics.json", what, force=force or interrupted)
     listed = old.get("files", []) if old else []
     names = list(RUN_FILES) + [n for n in listed if isinstance(n, str) and "/" not in n
                                 and n not in RUN_FILES]

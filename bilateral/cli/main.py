@@ -60,11 +60,13 @@ def _plugin_args(argv: list[str]) -> list[str]:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    from .. import __version__
+    from ..version import __version__
 
     parser = _Parser(prog="bilateral", description="Simulate, analyse and compare bilateral "
                      "teleoperation controllers.")
     parser.add_argument("--version", action="version", version=f"bilateral {__version__}")
+    parser.add_argument("--quiet", action="store_true",
+                        help="no progress lines (they appear only on a terminal anyway)")
     parser.add_argument("--plugin", action="append", default=[], metavar="FILE_OR_MODULE",
                         help="import a plug-in that registers parts (a .py file or a module "
                              "name; repeatable; also $BILATERAL_PLUGINS and installed "
@@ -99,6 +101,9 @@ def main(argv: list[str] | None = None) -> int:
     if not getattr(args, "func", None):
         parser.print_help()
         return EXIT_BAD_INPUT
+    from . import progress
+
+    progress.QUIET = bool(getattr(args, "quiet", False))
     try:
         with warnings.catch_warnings():
             _one_line_warnings()

@@ -202,6 +202,8 @@ def format_error(err: dict, root: type[BaseModel]) -> str:
     if msg.startswith("Value error, "):
         msg = msg[len("Value error, "):]
         head = msg.split(": ", 1)[0]
+        if loc and head.startswith(f"{path}."):  # the check named the whole path itself
+            return msg
         model = model_for(loc, root) if loc else root
         if " " not in head and ": unknown key" in msg:
             # an unknown key of a table selected by kind ([channel], ...), named relative to it

@@ -272,3 +272,15 @@ def test_reproduce_does_not_replace_another_scenario_s_run_without_force(tmp_pat
     err = capsys.readouterr().err
     assert "paper-fig4/ holds another scenario's result" in err and "--force" in err
     assert (out / "paper-fig4" / "metrics.json").is_file()
+
+
+def test_the_rows_an_interrupted_run_kept_are_replaced_without_force(tmp_path, capsys):
+    # Ctrl-C during `run` keeps the rows computed so far, metrics.json saying "interrupted"
+    # (tests/cli/test_interrupt.py): no complete result, so a rerun needs no --force
+    out = tmp_path / "o"
+    assert main(["run", "paper-fig4", "--out", str(out), "--no-figures", *SHORT]) == 0
+    metrics = json.loads((out / "metrics.json").read_text(encoding="utf-8"))
+    metrics["status"] = "interrupted"
+    (out / "metrics.json").write_text(json.dumps(metrics), encoding="utf-8")
+    assert main(["run", "paper-fig4", "--out", str(out), "--no-figures", *SHORT]) == 0
+    assert json.loads((out / "metrics.json").read_text(encoding="utf-8"))["status"] == "ok"

@@ -202,15 +202,17 @@ def format_error(err: dict, root: type[BaseModel]) -> str:
     if msg.startswith("Value error, "):
         msg = msg[len("Value error, "):]
         head = msg.split(": ", 1)[0]
-        if loc and head.startswith(f"{path}."):  # the check named the whole path itself
-            return msg
-        model = model_for(loc, root) if loc else root
+        whole = bool(loc) and head.startswith(f"{path}.")  # the check named the whole path
         if " " not in head and ": unknown key" in msg:
-            # an unknown key of a table selected by kind ([channel], ...), named relative to it
-            belongs = _belongs(head, path, root)
+            # an unknown key of a table selected by kind ([channel], ...): where it belongs
+            key = head[len(path) + 1:] if whole else head
+            belongs = _belongs(key, path, root)
             if belongs is not None and "did you mean" not in msg:
                 msg = f"{msg.split('; expected', 1)[0]}; {belongs}"
-            return f"{path}.{msg}" if loc else msg
+            return msg if whole or not loc else f"{path}.{msg}"
+        if whole:
+            return msg
+        model = model_for(loc, root) if loc else root
         if model is not None and " " not in head and head.split(".")[0] in model.model_fields:
             # a model-level check that names its own field, relative to the model
             return f"{path}.{msg}" if loc else msg

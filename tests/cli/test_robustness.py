@@ -122,13 +122,13 @@ def test_results_are_readable_by_others(tmp_path):
 
 
 @pytest.mark.parametrize("content", ["[1, 2]", '{"provenance": "x"}', "not json"])
-def test_malformed_old_metrics_is_another_scenario(tmp_path, content, capsys):
+def test_malformed_old_metrics_is_a_result_too(tmp_path, content, capsys):
     out = tmp_path / "m"
     out.mkdir()
     (out / "metrics.json").write_text(content)
     assert main(["run", "paper-fig4", "--out", str(out), "--no-figures",
                  "--set", "simulation.duration=0.5"]) == 2
-    assert "another scenario" in capsys.readouterr().err
+    assert "holds an unreadable result (metrics.json)" in capsys.readouterr().err
 
 
 def test_non_utf8_scenario_file(tmp_path, capsys):
@@ -136,6 +136,14 @@ def test_non_utf8_scenario_file(tmp_path, capsys):
     bad.write_bytes(b"\xff\xfe\x00name = 1")
     assert main(["run", str(bad)]) == 2
     assert "not UTF-8" in capsys.readouterr().err
+
+
+def test_a_byte_order_mark_is_skipped(tmp_path, capsys):
+    # some editors start a UTF-8 file with U+FEFF; it is not TOML, and not the user's mistake
+    good = tmp_path / "bom.toml"
+    good.write_bytes(b"\xef\xbb\xbf" + b'name = "bom"\n[simulation]\nduration = 0.2\n')
+    assert main(["run", str(good), "--resolved"]) == 0
+    assert 'name = "bom"' in capsys.readouterr().out
 
 
 def test_folder_as_scenario_and_builtin_shadowing(tmp_path, capsys, monkeypatch):

@@ -55,14 +55,22 @@ def parts_of(scenario) -> Parts:
 
 def _source_tag(*funcs) -> str:
     """Empty for functions of this package (the package's source hash keys the cache folder),
-    else a hash of the files that define them."""
+    else a hash of the files that define them and of the functions' own code (so that a part
+    redefined in the same file, or in a notebook, never picks up another's cached loop)."""
     h = hashlib.sha1()
     outside = False
     for f in funcs:
-        path = Path(inspect.getsourcefile(getattr(f, "py_func", f)) or "").resolve()
-        if _PACKAGE not in path.parents:
-            outside = True
-            h.update(path.read_bytes() if path.is_file() else str(path).encode())
+        py = getattr(f, "py_func", f)
+        source = inspect.getsourcefile(py)
+        path = Path(source).resolve() if source else None
+        if path is not None and _PACKAGE in path.parents:
+            continue
+        outside = True
+        if path is not None and path.is_file():
+            h.update(path.read_bytes())
+        code = py.__code__
+        h.update(code.co_code)
+        h.update(repr((code.co_consts, code.co_names, code.co_qualname)).encode())
     return "_" + h.hexdigest()[:10] if outside else ""
 
 

@@ -133,3 +133,23 @@ def test_the_extending_docs_show_each_example_file_exactly():
     doc = (Path(__file__).resolve().parents[2] / "docs" / "extending.md").read_text()
     for path in EXAMPLES:
         assert f"```python\n{path.read_text().rstrip()}\n```" in doc, path.name
+
+
+def test_a_redefined_plugin_kernel_gets_a_loop_of_its_own(tmp_path):
+    # two kernels of one name in one file (or a notebook) must not share a cached loop
+    from numba import njit
+
+    from bilateral.loop.assembly import _source_tag
+
+    def defined(value):  # the same name and bytecode, another constant: as a notebook cell
+        scope = {}
+        exec(f"def force(t, x, xd, p):\n    return {value}, 0.0, 0.0\n", scope)
+        return njit(scope["force"])
+
+    force_a, force_b = defined(1.0), defined(2.0)
+
+    assert _source_tag(force_a) != _source_tag(force_b)
+    assert _source_tag(force_a) == _source_tag(force_a)
+    from bilateral.interaction.paper import paper_environment_force
+
+    assert _source_tag(paper_environment_force) == ""  # the package's own: keyed by its hash

@@ -11,7 +11,7 @@ from pathlib import Path
 import numpy as np
 
 from .adaptation_study import adaptation_study
-from .errors import ScenarioError
+from .errors import ScenarioError, SimulationInterrupted
 from .results import (
     atomic_write_json,
     atomic_write_text,
@@ -67,7 +67,7 @@ def _own_run(folder: Path, scenario) -> bool:
     return isinstance(prov, dict) and prov.get("scenario_sha256") == scenario.sha256()
 
 
-def reproduce(out, force: bool = False, figures: bool = True) -> dict:
+def reproduce(out, force: bool = False, figures: bool = True, progress=None) -> dict:
     """Run the paper scenarios into ``out``; write figures, ``report.md`` and, last,
     ``summary.json``.
 
@@ -86,6 +86,11 @@ def reproduce(out, force: bool = False, figures: bool = True) -> dict:
     figures : bool
         Draw the figures; without them, every figure an earlier reproduction drew is removed
         and the report says the figures were not drawn.
+    progress : callable, optional
+        ``progress(index, count, name)`` before each paper run, returning the
+        ``progress(ticks_done, ticks_total)`` of that run (as for
+        :func:`bilateral.compare.compare`); called once more, ``index == count``, before the
+        adaptation study and the Fig. 5 comparison (their return value unused).
 
     Returns
     -------
@@ -97,6 +102,11 @@ def reproduce(out, force: bool = False, figures: bool = True) -> dict:
     ScenarioError
         ``out`` is a file, holds a complete reproduction, or a run subfolder holds another
         scenario's result, without ``force``.
+    SimulationInterrupted
+        Ctrl-C: the runs (and figures) that finished stay in ``out``, the run it stopped is
+        written marked ``"status": "interrupted"`` (as ``bilateral run`` leaves it), and there
+        is no ``summary.json``, so a rerun resumes without ``force``; the message says what was
+        kept.
     OutputError
         A file or folder cannot be written.
     """
@@ -116,23 +126,47 @@ def reproduce(out, force: bool = False, figures: bool = True) -> dict:
     for child in ("report.md", *FIGURE_FILES):  # no old report or figure beside new results
         remove_file(out / child)
     rows, traces = [], {}
-    for name, kind, fig_name, caption in PAPER_FIGURES:
-        scenario = scenarios[name]
-        trace = simulate(scenario)
-        traces[name] = trace
-        metrics = write_run(out / name, trace, figures=figures, force=True).to_json_dict()
-        if figures:
-            fig, _ = PLOTTERS[kind](trace, title=caption)
-            save_figure(fig, out / fig_name)
-        bounded, words = _bounded_verdict(trace)
-        rows.append((name, fig_name, caption, metrics, bounded, words))
+    steps = len(PAPER_FIGURES) + 1  # the last: the adaptation study and Fig. 5's comparison
+    try:
+        for index, (name, kind, fig_name, caption) in enumerate(PAPER_FIGURES, 1):
+            scenario = scenarios[name]
+            each = progress(index, steps, name) if progress is not None else None
+            try:
+                trace = simulate(scenario, progress=each)
+            except SimulationInterrupted as exc:  # keep its rows, marked interrupted
+                write_run(out / name, exc.trace, figures=False, force=True)
+                raise
+            traces[name] = trace
+            metrics = write_run(out / name, trace, figures=figures, force=True).to_json_dict()
+            if figures:
+                fig, _ = PLOTTERS[kind](trace, title=caption)
+                save_figure(fig, out / fig_name)
+            bounded, words = _bounded_verdict(trace)
+            rows.append((name, fig_name, caption, metrics, bounded, words))
 
-    study = adaptation_study(load_scenario("paper-fig4"))
-    from .compare import fig5_comparison
+        if progress is not None:
+            progress(steps, steps, "adaptation study, Fig. 5 comparison")
+        study = adaptation_study(load_scenario("paper-fig4"))
+        from .compare import fig5_comparison
+
+        fig5 = fig5_comparison(out, figures=figures)  # against the model-based stand-in
+    except KeyboardInterrupt as exc:  # SimulationInterrupted, or Ctrl-C between two runs
+        kept = [r[0] for r in rows]
+        where = (f"during {PAPER_FIGURES[len(rows)][0]}" if len(rows) < len(PAPER_FIGURES)
+                 else "during the adaptation study and the Fig. 5 comparison")
+        partial = getattr(exc, "trace", None) if len(rows) < len(PAPER_FIGURES) else None
+        also = (f", {PAPER_FIGURES[len(rows)][0]}/ holds the rows computed (metrics.json: "
+                "status interrupted)" if partial is not None else "")
+        raise SimulationInterrupted(
+            f"interrupted {where}; kept the {len(kept)} finished runs in {out}"
+            + (f" ({', '.join(kept)}{', with their figures' if figures else ''})" if kept
+               else "") + also + "; no summary.json, so a rerun resumes without --force",
+            trace=partial, traces=list(traces.values())) from None
+
     from .stability import check_scenario
 
     extras = {
-        "fig5": fig5_comparison(out, figures=figures),  # against the model-based stand-in
+        "fig5": fig5,
         "stability": {name: check_scenario(load_scenario(name)) for name, *_ in PAPER_FIGURES},
     }
 

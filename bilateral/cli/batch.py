@@ -8,6 +8,12 @@ of the worker count where it can be; one metrics row per run goes to ``DIR/batch
 order, and the runs' resolved settings to ``DIR/batch.json``. Both are written atomically,
 ``batch.csv`` last; ``DIR`` defaults to ``results/batch-<name of the first scenario>``.
 
+Ctrl-C stops the batch within about a second and keeps every run that finished: ``batch.csv``
+still has one row per run, those that did not finish with status ``interrupted`` (the time
+reached in ``t_fail``, no metrics), and ``batch.json`` says ``"status": "interrupted"``, so the
+folder is half-written (a rerun replaces it without ``--force``); the exit status is 130. On a
+terminal, a line on stderr shows the runs done and the time left.
+
 Output folder, ``--force`` and exit status follow the policy of every command
 (``docs/cli.md``): 0 when every run completed, 3 when any diverged (``batch.csv`` is written
 all the same, the diverged runs marked in its ``status`` column), 2 for bad input. More
@@ -174,12 +180,49 @@ def worker_count(asked: int | None) -> int:
     return asked
 
 
+def _interrupted_row(index, source, point, keys, scenario, trace) -> dict:
+    """The row of a run the interrupt stopped (``trace``) or left without a result (``None``):
+    status ``interrupted``, the time reached in ``t_fail``, no metrics."""
+    row = _row(index, source, point, keys, scenario, {k: None for k in (*_SCALARS, *_VECTORS)})
+    row["status"] = "interrupted"
+    if trace is None:
+        row["cause"], row["steps"] = "the batch was interrupted before this run finished", 0
+    else:
+        row["cause"], row["t_fail"], row["steps"] = trace.cause, trace.t_fail, trace.n_rows
+    return row
+
+
+def _claim(out, force: bool):
+    """:func:`~bilateral.results.claim_out_dir` for a batch: a ``batch.csv`` that an
+    interrupted batch kept (its ``batch.json`` says ``"status": "interrupted"``) is no complete
+    result and is replaced without ``force``."""
+    from pathlib import Path
+
+    from ..results import _read_json_dict, claim_out_dir
+
+    old = _read_json_dict(Path(out) / "batch.json") if (Path(out) / "batch.json").is_file() else None
+    interrupted = bool(old) and old.get("status") == "interrupted"
+    return claim_out_dir(out, "batch.csv", "a batch", force=force or interrupted)
+
+
+def _write_csv(path, rows) -> None:
+    from ..results import atomic_write_text
+
+    buf = io.StringIO()
+    writer = csv.DictWriter(buf, fieldnames=list(rows[0].keys()), lineterminator="\n")
+    writer.writeheader()
+    for row in rows:
+        writer.writerow({k: ("" if v is None else v) for k, v in row.items()})
+    atomic_write_text(path, buf.getvalue())
+
+
 def run(args) -> int:
     from ..batch import simulate_batch
-    from ..errors import ScenarioError
+    from ..errors import ScenarioError, SimulationInterrupted
     from ..metrics import compute_metrics, provenance
-    from ..results import atomic_write_json, atomic_write_text, claim_out_dir, remove_file
-    from .main import EXIT_DIVERGED, EXIT_OK
+    from ..results import atomic_write_json, remove_file
+    from .main import EXIT_DIVERGED, EXIT_INTERRUPTED, EXIT_OK
+    from .progress import RunsProgress
 
     sweeps = parse_sweeps(args.sweep)
     runs = build_runs(args.scenarios, args.overrides, sweeps)
@@ -188,19 +231,37 @@ def run(args) -> int:
     if not args.max_memory > 0:
         raise ScenarioError(f"--max-memory: expected a value > 0 [MB], got {args.max_memory}")
     workers = worker_count(args.workers)
-    out = claim_out_dir(args.out or f"results/batch-{runs[0][2].name}", "batch.csv", "a batch",
-                        force=args.force)
+    out = _claim(args.out or f"results/batch-{runs[0][2].name}", args.force)
     remove_file(out / "batch.json")  # until this batch completes, the folder holds no result
     keys = [k for k, _ in sweeps]
-    rows, index = [], 0
-    for chunk in _chunks(runs, args.max_memory * 1e6, workers):
-        traces = simulate_batch([sc for _, _, sc in chunk], workers=workers)
-        for (source, point, scenario), trace in zip(chunk, traces):
-            rows.append(_row(index, source, point, keys, scenario,
-                             compute_metrics(trace).to_json_dict()))
-            index += 1
-        del traces
+    rows, index, stopped = [], 0, None
+    with RunsProgress("batch", [sc.simulation.n_steps for _, _, sc in runs]) as progress:
+        try:
+            for chunk in _chunks(runs, args.max_memory * 1e6, workers):
+                try:
+                    traces = simulate_batch([sc for _, _, sc in chunk], workers=workers,
+                                            progress=progress.chunk(index, len(chunk)))
+                except SimulationInterrupted as exc:
+                    traces, stopped = exc.traces, exc
+                for (source, point, scenario), trace in zip(chunk, traces):
+                    if trace.status == "interrupted":
+                        rows.append(_interrupted_row(index, source, point, keys, scenario,
+                                                     trace))
+                    else:
+                        rows.append(_row(index, source, point, keys, scenario,
+                                         compute_metrics(trace).to_json_dict()))
+                    index += 1
+                del traces
+                if stopped is not None:
+                    break
+        except KeyboardInterrupt as exc:  # between two chunks, or while measuring the runs
+            stopped = exc
+    for source, point, scenario in runs[index:]:  # the chunks never started
+        rows.append(_interrupted_row(index, source, point, keys, scenario, None))
+        index += 1
+    finished = [r["run"] for r in rows if r["status"] != "interrupted"]
     manifest = {
+        "status": "interrupted" if stopped is not None else "complete",
         "provenance": provenance(None),
         "command": ["bilateral", "batch", *sys.argv[2:]] if sys.argv[1:2] == ["batch"] else None,
         "overrides": list(args.overrides),
@@ -208,14 +269,16 @@ def run(args) -> int:
         "runs": [{"run": i, "source": str(src), "point": pt, "scenario": sc.resolved()}
                  for i, (src, pt, sc) in enumerate(runs)],
     }
+    if stopped is not None:
+        manifest["finished_runs"] = finished
     atomic_write_json(out / "batch.json", manifest)
-    buf = io.StringIO()
-    writer = csv.DictWriter(buf, fieldnames=list(rows[0].keys()), lineterminator="\n")
-    writer.writeheader()
-    for row in rows:
-        writer.writerow({k: ("" if v is None else v) for k, v in row.items()})
-    atomic_write_text(out / "batch.csv", buf.getvalue())
-    diverged = sum(1 for r in rows if r["status"] != "ok")
+    _write_csv(out / "batch.csv", rows)
+    diverged = sum(1 for r in rows if r["status"] not in ("ok", "interrupted"))
+    if stopped is not None:
+        print(f"bilateral: interrupted; the {len(finished)} of {len(rows)} runs that finished "
+              f"are in {out / 'batch.csv'} (the others: status interrupted; batch.json: status "
+              "interrupted, a rerun replaces it)", file=sys.stderr)
+        return EXIT_INTERRUPTED
     print(f"batch: {len(rows)} runs, {len(rows) - diverged} ok, {diverged} diverged; "
           f"results in {out / 'batch.csv'}")
     return EXIT_DIVERGED if diverged else EXIT_OK

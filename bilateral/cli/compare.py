@@ -3,7 +3,10 @@ several controller pairs on one scenario, at several mass uncertainties.
 
 Warnings (levels that replace the scenario's own ``mass_error``) are printed as one line each on
 stderr, ``bilateral: warning: ...`` (:mod:`bilateral.cli.main`). Output folder, ``--force``,
-figures and exit status follow the policy of every command (``docs/cli.md``)."""
+figures and exit status follow the policy of every command (``docs/cli.md``). On a terminal a
+line on stderr shows which run of how many is going and its progress; Ctrl-C keeps the runs
+that finished (their tables, scenarios and the figures of the levels done, no
+``comparison.json``), says so in one line and exits 130."""
 
 from __future__ import annotations
 
@@ -31,11 +34,21 @@ def register(sub) -> None:
 
 
 def run(args) -> int:
-    from ..compare import compare
-    from .main import EXIT_DIVERGED, EXIT_OK
+    import sys
 
-    result = compare(args.scenario, args.controllers, args.uncertainty, args.out,
-                     overrides=args.overrides, figures=not args.no_figures, force=args.force)
+    from ..compare import compare
+    from ..errors import SimulationInterrupted
+    from .main import EXIT_DIVERGED, EXIT_INTERRUPTED, EXIT_OK
+    from .progress import Progress
+
+    try:
+        with Progress("compare") as progress:
+            result = compare(args.scenario, args.controllers, args.uncertainty, args.out,
+                             overrides=args.overrides, figures=not args.no_figures,
+                             force=args.force, progress=progress.run)
+    except SimulationInterrupted as exc:  # the runs that finished are kept
+        print(f"bilateral: {exc}", file=sys.stderr)
+        return EXIT_INTERRUPTED
     print(result["markdown"], end="")
     out = result["out"]
     bad = [f"{r['controller']} at u = {r['uncertainty']:g}" for r in result["rows"]

@@ -40,7 +40,7 @@ from .figures import plot_fig5, plot_overlay
 from .kinds import controller_kinds, controller_tables, tables_read_by
 from .measure import METRICS, comparison_metrics, slave_target_response, target_error_response
 from .outputs import compare
-from .run import run_comparison, run_scenarios
+from .run import iter_runs, run_comparison, run_scenarios
 from .scenarios import (
     DEFAULT_UNCERTAINTIES,
     UNCERTAINTY_RANGE,
@@ -67,6 +67,7 @@ __all__ = [
     "controller_kinds",
     "controller_tables",
     "fig5_comparison",
+    "iter_runs",
     "parse_controllers",
     "parse_uncertainties",
     "plan_comparison",

@@ -11,7 +11,7 @@ import json
 import re
 from pathlib import Path
 
-from ..errors import ScenarioError
+from ..errors import ScenarioError, SimulationInterrupted
 from ..metrics import provenance
 from ..results import (
     _read_json_dict,
@@ -23,7 +23,7 @@ from ..results import (
 )
 from .figures import plot_overlay
 from .measure import METRICS
-from .run import run_scenarios
+from .run import iter_runs
 from .scenarios import DEFAULT_UNCERTAINTIES, plan_comparison, replaced_message
 from .tables import comparison_csv, comparison_markdown, verdicts
 
@@ -67,8 +67,57 @@ def _config_hash(scenarios: dict, kinds, levels) -> str:
     return hashlib.sha256(text.encode()).hexdigest()
 
 
+def _level_figures(out: Path, name: str, u: float, group: dict) -> list[str]:
+    """The overlay figures of level ``u`` (``group``: kind -> trace); their file names."""
+    names = []
+    for signal, stem, what in (("error", "tracking_error", "Tracking error"),
+                               ("force", "force_error", "Force error")):
+        fig, _ = plot_overlay(group, signal, f"{what} — {name}, mass uncertainty u = {u:g}")
+        path = out / f"{stem}_{_level_tag(u)}.png"
+        save_figure(fig, path)
+        names.append(path.name)
+    return names
+
+
+def _header(name, kinds, levels, unused, replaced) -> str:
+    units = ", ".join(f"{n} [{unit}]" for n, unit, _ in METRICS if unit)
+    header = (f"# Comparison on `{name}`\n\nControllers: {', '.join(kinds)}. Uncertainty levels: "
+              f"{', '.join(f'{u:g}' for u in levels)}. Units: {units}.\n\n")
+    if unused:
+        header += ("Given in the scenario but read by none of these controllers (ignored): "
+                   + ", ".join(f"`{k}`" for k in unused) + ".\n\n")
+    if replaced:
+        header += f"{replaced_message(replaced, levels)}.\n\n"
+    return header
+
+
+def _interrupted(out: Path, header, rows, traces, pictures, kinds, levels,
+                 partial) -> SimulationInterrupted:
+    """Write the tables of the runs that finished (no ``comparison.json``) and the exception
+    that says what was kept."""
+    count = len(kinds) * len(levels)
+    kept = []
+    if rows:
+        atomic_write_text(out / "comparison.csv", comparison_csv(rows))
+        atomic_write_text(out / "comparison.md", header + f"Interrupted: {len(rows)} of "
+                          f"{count} runs finished; these are their rows.\n\n"
+                          + comparison_markdown(rows))
+        kept = ["comparison.csv", "comparison.md", "scenarios/"]
+    if pictures:
+        done = sorted({u for (_, u) in traces if all((j, u) in traces for j in kinds)})
+        kept.append(f"figures for u = {', '.join(f'{u:g}' for u in done)}")
+    at = ""
+    if len(rows) < count:
+        k, u = [(k, u) for u in levels for k in kinds][len(rows)]
+        at = f" during {k} at u = {u:g} (run {len(rows) + 1} of {count})"
+    what = f": {', '.join(kept)}" if kept else ""
+    message = (f"interrupted{at}; kept the {len(rows)} finished runs in {out}{what}; no "
+               "comparison.json, so a rerun replaces them")
+    return SimulationInterrupted(message, trace=partial, traces=list(traces.values()))
+
+
 def compare(source, controllers=None, uncertainties=DEFAULT_UNCERTAINTIES, out=None,
-            overrides=None, figures: bool = True, force: bool = False) -> dict:
+            overrides=None, figures: bool = True, force: bool = False, progress=None) -> dict:
     """Run :func:`bilateral.compare.run_comparison` and write its results into ``out`` (see
     :mod:`bilateral.compare`).
 
@@ -94,6 +143,9 @@ def compare(source, controllers=None, uncertainties=DEFAULT_UNCERTAINTIES, out=N
         Write the overlay figures.
     force : bool
         Replace a comparison that ``out`` holds.
+    progress : callable, optional
+        ``progress(index, count, name)`` before each run, returning the
+        ``progress(ticks_done, ticks_total)`` of that run (:func:`bilateral.compare.iter_runs`).
 
     Returns
     -------
@@ -112,6 +164,11 @@ def compare(source, controllers=None, uncertainties=DEFAULT_UNCERTAINTIES, out=N
     ScenarioError
         Bad controller names, uncertainty levels (or two that agree to two decimals, which
         would share their files) or scenario; ``out`` holding a comparison without ``force``.
+    SimulationInterrupted
+        Ctrl-C: the runs that finished are kept in ``out`` (their scenarios, the figures of
+        every level whose runs all finished, ``comparison.csv`` and ``comparison.md`` of their
+        rows), without ``comparison.json``, so the folder is half-written and a rerun replaces
+        it; the message says what was kept, ``traces`` holds the finished runs.
     OutputError
         A file or folder cannot be written (the message names it).
     """
@@ -132,32 +189,23 @@ def compare(source, controllers=None, uncertainties=DEFAULT_UNCERTAINTIES, out=N
     out = claim_out_dir(out, "comparison.json", "a comparison", force=force)
     _clear_outputs(out, listed)  # no figure or table of an earlier comparison beside this one
 
-    rows, traces = run_scenarios(scenarios, kinds, levels)
-    files = []
-    for (k, u), sc in scenarios.items():
-        path = out / "scenarios" / f"{k}_{_level_tag(u)}.toml"
-        atomic_write_text(path, sc.to_toml())
-        files.append(str(path.relative_to(out)))
     name = data.get("name", "custom")
-    if figures:
-        for u in levels:
-            group = {k: traces[(k, u)] for k in kinds}
-            for signal, stem, what in (("error", "tracking_error", "Tracking error"),
-                                       ("force", "force_error", "Force error")):
-                fig, _ = plot_overlay(group, signal, f"{what} — {name}, mass uncertainty "
-                                                     f"u = {u:g}")
-                path = out / f"{stem}_{_level_tag(u)}.png"
-                save_figure(fig, path)
-                files.append(path.name)
+    header = _header(name, kinds, levels, unused, plan.replaced)
+    rows, traces, tomls, pictures = [], {}, [], []
+    try:
+        for k, u, trace, row in iter_runs(scenarios, kinds, levels, progress):
+            traces[(k, u)] = trace
+            rows.append(row)
+            path = out / "scenarios" / f"{k}_{_level_tag(u)}.toml"
+            atomic_write_text(path, scenarios[(k, u)].to_toml())
+            tomls.append(str(path.relative_to(out)))
+            if figures and k == kinds[-1]:  # every run of this level done: its figures
+                pictures += _level_figures(out, name, u, {j: traces[(j, u)] for j in kinds})
+    except KeyboardInterrupt as exc:  # SimulationInterrupted, or Ctrl-C between two runs
+        raise _interrupted(out, header, rows, traces, pictures, kinds, levels,
+                           getattr(exc, "trace", None)) from None
+    files = tomls + pictures
     markdown = comparison_markdown(rows)
-    units = ", ".join(f"{n} [{unit}]" for n, unit, _ in METRICS if unit)
-    header = (f"# Comparison on `{name}`\n\nControllers: {', '.join(kinds)}. Uncertainty levels: "
-              f"{', '.join(f'{u:g}' for u in levels)}. Units: {units}.\n\n")
-    if unused:
-        header += ("Given in the scenario but read by none of these controllers (ignored): "
-                   + ", ".join(f"`{k}`" for k in unused) + ".\n\n")
-    if plan.replaced:
-        header += f"{replaced_message(plan.replaced, levels)}.\n\n"
     atomic_write_text(out / "comparison.csv", comparison_csv(rows))
     atomic_write_text(out / "comparison.md", header + markdown)
     files += ["comparison.csv", "comparison.md"]

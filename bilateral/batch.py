@@ -18,6 +18,7 @@ from collections.abc import Iterable
 
 import numba
 import numpy as np
+from numba.core.errors import NumbaError
 
 from .controllers.layout import (
     N_MASTER_IN, N_MASTER_OUT, N_MASTER_STATE, N_SLAVE_IN, N_SLAVE_OUT, N_SLAVE_STATE)
@@ -28,7 +29,7 @@ from .interaction import ENVIRONMENTS, OPERATORS
 from .loop import compiled_batch
 from .interrupts import catch_interrupt
 from .loop.assembly import Parts
-from .loop.spans import STATUS_INTERRUPTED, span_ticks
+from .loop.spans import STATUS_INTERRUPTED, compile_failure, span_ticks
 from .loop.status import STATUS_OK
 from .robots.planar3r import SINGULARITY_TOL
 from .scenario import Scenario, load_scenario
@@ -111,6 +112,7 @@ class _Group:
         plant = (_stack(runs, "kin_m"), _stack(runs, "theta_m"), _stack(runs, "xhome_m"),
                  _stack(runs, "kin_s"), _stack(runs, "theta_s"), _stack(runs, "xhome_s"))
         chan = _stack_direction(runs, 0) + _stack_direction(runs, 1)
+        self.parts = parts
         self.kernel = compiled_batch(Parts(CONTROLLER_PAIRS.get(parts[0]), CHANNELS.get(parts[1]),
                                            OPERATORS.get(parts[2]), ENVIRONMENTS.get(parts[3])))
         self.fixed = (grid, plant, (op, op_len, env, env_len), mp, mp_len, mstate, sp, sp_len,
@@ -121,10 +123,13 @@ class _Group:
         """Every run still going, over ticks ``span``."""
         grid, plant, forces, mp, mp_len, mstate, sp, sp_len, sstate, chan = self.fixed
         # chunks of one run: a free thread takes the next run (dynamic load balancing)
-        with numba.parallel_chunksize(1):
-            self.kernel(self.order, grid, self.y, plant, forces, mp, mp_len, mstate, sp, sp_len,
-                        sstate, chan, self.log, self.start, span, self.work, self.rows,
-                        self.status, self.t_fail)
+        try:
+            with numba.parallel_chunksize(1):
+                self.kernel(self.order, grid, self.y, plant, forces, mp, mp_len, mstate, sp,
+                            sp_len, sstate, chan, self.log, self.start, span, self.work,
+                            self.rows, self.status, self.t_fail)
+        except NumbaError as exc:
+            raise compile_failure(self.parts, exc) from None
 
     def store(self, log, rows, status, t_fail, y_last, index, reached: int) -> None:
         """Copy the group's results to the batch's arrays at ``index``; runs still going at
@@ -234,8 +239,8 @@ def simulate_batch(scenarios: Iterable, workers: int | None = None, *,
               for i in range(n)]
     if k < longest:
         done = sum(t.status != "interrupted" for t in traces)
-        raise SimulationInterrupted(f"batch interrupted at t = {k * min(r.dt for r in runs):.6g} "
-                                    f"s: {done} of {n} runs had finished", traces=traces)
+        raise SimulationInterrupted(f"batch interrupted after {k:,} ticks: {done} of {n} runs "
+                                    "had finished", traces=traces)
     if raise_on_divergence:
         for i, trace in enumerate(traces):
             if trace.status == "diverged":

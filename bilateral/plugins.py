@@ -34,12 +34,18 @@ def load_plugin(name_or_path: str):
         The file does not exist, the module cannot be found, or importing it failed (the
         message names the plug-in and the error).
     """
-    key = str(name_or_path)
+    key = str(name_or_path).strip()
+    if not key:
+        raise ParameterError("--plugin: expected a .py file or an importable module name, got "
+                             "an empty string")
+    path = Path(key)
+    is_file = key.endswith(".py") or os.sep in key or "/" in key
+    if is_file and path.is_file():
+        key = str(path.resolve())  # one plug-in, however its path is spelled
     if key in _LOADED:
         return _LOADED[key]
-    path = Path(key)
     try:
-        if key.endswith(".py") or os.sep in key or "/" in key:
+        if is_file:
             if not path.is_file():
                 raise ParameterError(f"--plugin: file {key!r} does not exist; expected a .py "
                                      "file or an importable module name")
@@ -56,10 +62,12 @@ def load_plugin(name_or_path: str):
                 raise
         else:
             module = importlib.import_module(key)
-    except ParameterError:
-        raise
+    except ParameterError as exc:
+        if str(exc).startswith("--plugin:"):
+            raise
+        raise ParameterError(f"--plugin: importing {key!r} failed: {exc}") from None
     except ModuleNotFoundError as exc:
-        if exc.name and key.startswith(exc.name):
+        if exc.name and (exc.name == key or key.startswith(exc.name + ".")):
             raise ParameterError(f"--plugin: no module named {key!r}; expected a .py file or "
                                  "an importable module name") from None
         raise ParameterError(f"--plugin: importing {key!r} failed: {exc}") from None
@@ -73,7 +81,7 @@ def load_plugin(name_or_path: str):
 def named_plugins(extra=()) -> list[str]:
     """Plug-ins named by ``BILATERAL_PLUGINS`` and then ``extra``, in that order."""
     names = [p for p in os.environ.get(ENV_VAR, "").split(os.pathsep) if p.strip()]
-    return names + [p for p in extra if p]
+    return names + list(extra)  # an empty --plugin is an error, not nothing
 
 
 def load_plugins(extra=()) -> list:

@@ -10,12 +10,18 @@ from __future__ import annotations
 
 import difflib
 import inspect
+import itertools
 from collections.abc import Iterator
 from typing import Generic, TypeVar
 
 from .errors import ParameterError, ParameterTypeError
 
 R = TypeVar("R")
+
+_VERSIONS = itertools.count(1)
+"""Every change of any registry gets a new number (never one seen before, even after a
+:meth:`Registry.restore`), so a schema derived from a registry's state is rebuilt exactly when
+that state changes."""
 
 
 class Registry(Generic[R]):
@@ -33,8 +39,9 @@ class Registry(Generic[R]):
         self.kind = kind
         self.field = field
         self._records: dict[str, R] = {}
-        self.version = 0
-        """Incremented by every registration (derived schemas are rebuilt when it changes)."""
+        self.version = next(_VERSIONS)
+        """Changes with every registration and restore (derived schemas are rebuilt when it
+        changes); never takes a value twice."""
 
     def register(self, record: R, *, replace: bool = False) -> R:
         """Add ``record`` under ``record.name``; returns it (usable as a decorator's result).
@@ -55,7 +62,7 @@ class Registry(Generic[R]):
             raise ParameterError(f"{self.kind} {name!r}: is registered already; expected a new "
                                  "name (or replace=True)")
         self._records[name] = record
-        self.version += 1
+        self.version = next(_VERSIONS)
         return record
 
     def get(self, name: str) -> R:
@@ -85,9 +92,9 @@ class Registry(Generic[R]):
 
     def restore(self, state: tuple) -> None:
         """Put back a state taken by :meth:`snapshot`."""
-        records, version = state
+        records, _ = state
         self._records = dict(records)
-        self.version = version
+        self.version = next(_VERSIONS)
 
     def __contains__(self, name) -> bool:
         return name in self._records

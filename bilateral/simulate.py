@@ -12,6 +12,7 @@ from .controllers.build import build_controllers
 from .errors import SimulationDiverged, SimulationInterrupted
 from .interrupts import catch_interrupt
 from .interaction import ENVIRONMENTS, OPERATORS
+from .interaction.registry import built_params
 from .loop import STATUS_MESSAGES, STATUS_OK
 from .loop.assembly import loop_for
 from .loop.spans import STATUS_INTERRUPTED, run_in_spans
@@ -99,10 +100,8 @@ def pack_scenario(scenario: Scenario) -> PackedRun:
         y0=np.concatenate([qm0, qdm0, qs0, qds0]),
         kin_m=master.true.kin, theta_m=master.true.theta, xhome_m=master.true.x_home,
         kin_s=slave.true.kin, theta_s=slave.true.theta, xhome_s=slave.true.x_home,
-        op_params=np.ascontiguousarray(OPERATORS.get(scenario.operator.kind).build(scenario),
-                                       dtype=float),
-        env_params=np.ascontiguousarray(
-            ENVIRONMENTS.get(scenario.environment.kind).build(scenario), dtype=float),
+        op_params=built_params(OPERATORS.get(scenario.operator.kind), scenario),
+        env_params=built_params(ENVIRONMENTS.get(scenario.environment.kind), scenario),
         master_params=ctrl.master_params, master_state0=ctrl.master_state0,
         slave_params=ctrl.slave_params, slave_state0=ctrl.slave_state0,
         chan=build_channel(scenario.channel, sim))

@@ -142,10 +142,11 @@ def register_controller_pair(pair: ControllerPair, *, replace: bool = False) -> 
     if pair.name in CONTROLLER_PAIRS and not replace:
         raise ParameterError(f"controller pair {pair.name!r}: is registered already; expected "
                              "a new name (or replace=True)")
-    for table in own.values():
+    registered = CONTROLLER_PAIRS.register(pair, replace=replace)  # the name is checked here
+    for table in own.values():  # only then its tables: a refused pair leaves none behind
         if table.name not in CONTROLLER_TABLES or replace:
             CONTROLLER_TABLES.register(table, replace=True)
-    return CONTROLLER_PAIRS.register(pair, replace=replace)
+    return registered
 
 
 def controller_pair(name: str) -> ControllerPair:

@@ -27,6 +27,8 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass
 
+import numpy as np
+
 from ..errors import ParameterError, ParameterTypeError
 from ..registry import Registry, check_kernel
 from ..specs import Spec
@@ -108,3 +110,18 @@ def register_environment(env: Environment, *, replace: bool = False) -> Environm
     check_kernel("environment", env.name, "force", env.force, ("t", "x", "xd", "params"))
     _check_spec("environment", env.name, env.spec, EnvironmentSpec)
     return ENVIRONMENTS.register(env, replace=replace)
+
+
+def built_params(part, scenario) -> np.ndarray:
+    """``part.build(scenario)`` (an operator or environment record) as a float64 array, checked:
+    finite and one-dimensional (a builder's mistake is named, never run)."""
+    kind = "operator" if isinstance(part, Operator) else "environment"
+    value = part.build(scenario)
+    try:
+        arr = np.ascontiguousarray(value, dtype=np.float64)
+    except (TypeError, ValueError):
+        arr = None
+    if arr is None or value is None or arr.ndim != 1 or not np.all(np.isfinite(arr)):
+        raise ParameterError(f"{kind} {part.name!r}: build returned {type(value).__name__} "
+                             f"{value!r:.60}; expected a finite 1-D array of floats")
+    return arr

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import hashlib
 import inspect
+import marshal
 import re
 from pathlib import Path
 from typing import NamedTuple
@@ -68,9 +69,7 @@ def _source_tag(*funcs) -> str:
         outside = True
         if path is not None and path.is_file():
             h.update(path.read_bytes())
-        code = py.__code__
-        h.update(code.co_code)
-        h.update(repr((code.co_consts, code.co_names, code.co_qualname)).encode())
+        h.update(marshal.dumps(py.__code__))  # nested code objects too, with no addresses
     return "_" + h.hexdigest()[:10] if outside else ""
 
 

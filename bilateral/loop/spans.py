@@ -9,7 +9,9 @@ one call (``tests/perf``). Between spans the driver checks the interrupt flag
 from __future__ import annotations
 
 import numpy as np
+from numba.core.errors import NumbaError
 
+from ..errors import ParameterError
 from .run import work_buffers
 from .status import STATUS_OK
 
@@ -27,6 +29,20 @@ def span_ticks(substeps: int, runs: int = 1, workers: int = 1) -> int:
     return max(1, SPAN_STEPS * max(1, workers) // (max(1, substeps) * max(1, runs)))
 
 
+def compile_failure(parts: tuple[str, str, str, str], exc: Exception) -> ParameterError:
+    """The one-line error for a combination of parts whose kernels numba could not compile
+    into the loop (a plug-in's kernel that returns the wrong shape, say)."""
+    lines = [ln.strip() for ln in str(exc).splitlines() if ln.strip()]
+    detail = next((ln for ln in lines if not ln.startswith(("Failed in", "During:", "File "))),
+                  lines[0] if lines else type(exc).__name__)
+    pair, channel, operator, environment = parts
+    return ParameterError(
+        f"controllers.kind = {pair!r}, channel.kind = {channel!r}, operator.kind = "
+        f"{operator!r}, environment.kind = {environment!r}: the loop could not be compiled with "
+        f"these parts ({detail[:200]}); expected kernels of the documented signatures "
+        "(docs/extending.md)")
+
+
 def run_in_spans(loop, run, log, *, flag=None, progress=None):
     """Run the packed ``run`` (:class:`bilateral.simulate.PackedRun`) with the compiled
     ``loop``; returns ``(rows, status, t_fail, y_last)``, ``status`` the loop's or
@@ -42,7 +58,12 @@ def run_in_spans(loop, run, log, *, flag=None, progress=None):
     k, rows, status, t_fail = 0, 0, STATUS_OK, np.nan
     while k < n:
         stop = min(n, k + step)
-        rows, status, t_fail, y = loop(grid, y, plant, forces, ctrl, chan, log, (k, stop), work)
+        try:
+            rows, status, t_fail, y = loop(grid, y, plant, forces, ctrl, chan, log, (k, stop),
+                                           work)
+        except NumbaError as exc:
+            raise compile_failure((run.pair, run.channel, run.operator, run.environment),
+                                  exc) from None
         if status != STATUS_OK:
             return rows, status, t_fail, y
         k = stop

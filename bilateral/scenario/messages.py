@@ -17,7 +17,13 @@ import typing
 
 from pydantic import BaseModel
 
+from ..channels import ChannelSpec
+from ..interaction import EnvironmentSpec, OperatorSpec
 from .controllers import ControllersSpec, controllers_model
+
+_SELECTED_BASES = (ChannelSpec, OperatorSpec, EnvironmentSpec)
+"""Tables validated by the spec their ``kind`` selects: a field of that spec is named by a
+check of the table although the base does not declare it."""
 
 _TAG_WORDS = {
     "float": "a number",
@@ -213,7 +219,9 @@ def format_error(err: dict, root: type[BaseModel]) -> str:
         if whole:
             return msg
         model = model_for(loc, root) if loc else root
-        if model is not None and " " not in head and head.split(".")[0] in model.model_fields:
+        selected = model is not None and issubclass(model, _SELECTED_BASES)
+        if model is not None and " " not in head and (
+                head.split(".")[0] in model.model_fields or (selected and head.isidentifier())):
             # a model-level check that names its own field, relative to the model
             return f"{path}.{msg}" if loc else msg
         return f"{path}: {msg}"

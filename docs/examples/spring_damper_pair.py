@@ -4,9 +4,11 @@
     slave:   f_s = K (x_m - x_s) + B (xd_m - xd_s)   (x_m, xd_m as received)
 
 with ``K = diag(k)`` [N/m, N/m, N m/rad] and ``B = diag(b)`` [N s/m, N s/m, N m s/rad]. The
-simplest bilateral coupling there is: no force sensing, no model of either arm. Load it with
-``bilateral --plugin docs/examples/spring_damper_pair.py run paper-fig4
---set controllers.kind=spring-damper`` or, in Python, by importing this file.
+simplest bilateral coupling there is: no force sensing, no model of either arm. Compare it with
+the paper's pair on the paper's scenario with ``bilateral --plugin
+docs/examples/spring_damper_pair.py compare paper-fig4 --controllers proposed,spring-damper``
+(``compare`` keeps only the tables each pair reads), run a scenario whose ``[controllers]``
+says ``kind = "spring-damper"``, or, in Python, import this file.
 """
 
 from __future__ import annotations

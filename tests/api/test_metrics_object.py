@@ -58,7 +58,7 @@ def test_read_only(traces):
         m["rms_position_error"][0] = 0.0
     with pytest.raises(AttributeError, match=r"Metrics is read-only; use replace\(steps=\.\.\.\)"):
         m.steps = 3
-    with pytest.raises(TypeError):
+    with pytest.raises(TypeError, match="does not support item assignment"):
         m["steps"] = 3
 
 
@@ -85,7 +85,7 @@ def test_replace_equality_and_pickle(traces):
     n = m.replace(files=["a", "b"], provenance={"seed": 0})
     assert "files" not in m and n["files"] == ("a", "b") and n.provenance["seed"] == 0
     assert list(n)[-2:] == ["files", "provenance"]
-    with pytest.raises(TypeError):
+    with pytest.raises(TypeError, match="does not support item assignment"):
         n.provenance["seed"] = 1  # read-only view
     assert pickle.loads(pickle.dumps(n)) == n
     assert m != n and m == compute_metrics(traces["proposed"]).replace()

@@ -26,19 +26,28 @@ def _warm():
 def test_sigint_stops_a_long_run_within_two_seconds(tmp_path):
     _warm()
     out = tmp_path / "long"
+    # SIGINT at its default in the child, whatever this process inherited (a shell's
+    # background job ignores it)
     proc = subprocess.Popen(
         [sys.executable, "-c", "from bilateral.cli.main import entry; entry()", "run",
          "paper-fig4", "--out", str(out), "--set", "simulation.duration=400000",
          "--set", "simulation.log_every=1000"],
-        stdout=subprocess.PIPE, stderr=subprocess.PIPE, env=dict(os.environ), text=True)
-    time.sleep(6.0)  # past start-up and the cached loop's loading, inside the simulation
-    assert proc.poll() is None
-    sent = time.perf_counter()
-    proc.send_signal(signal.SIGINT)
-    _, err = proc.communicate(timeout=60)
-    elapsed = time.perf_counter() - sent
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, env=dict(os.environ), text=True,
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
+    try:
+        time.sleep(6.0)  # past start-up and the cached loop's loading, inside the simulation
+        assert proc.poll() is None
+        sent = time.perf_counter()
+        proc.send_signal(signal.SIGINT)
+        _, err = proc.communicate(timeout=60)
+        elapsed = time.perf_counter() - sent
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
     assert proc.returncode == 130, err
-    # a span of ticks is about 0.25 s; writing the partial result takes the rest
+    # a span is about 0.25 s of work (1 s on a loaded machine) and writing 400 rows takes
+    # about 0.1 s: 2 s is the bound, with room for a shared machine
     assert elapsed < 2.0, elapsed
     metrics = json.loads((out / "metrics.json").read_text())
     assert metrics["status"] == "interrupted"
@@ -88,16 +97,32 @@ def test_a_batch_interrupt_keeps_every_finished_run(monkeypatch):
         raise AssertionError("no interrupt")
     assert [t.status for t in traces] == ["ok", "interrupted"]
     assert np.array_equal(traces[0].data, bilateral.simulate(short).data)
-    assert traces[1].n_rows < 2000
+    # spans of 400 ticks (400 steps x 2 workers / 2 runs): the interrupt raised after the
+    # span that passed 1000 ticks (it ends at 1200) stops the long run there, its rows exact
+    assert traces[1].n_rows == 1200
+    assert np.array_equal(traces[1].data, bilateral.simulate(long).data[:1200])
 
 
-def test_the_flag_outside_the_main_thread_never_rises():
+def test_outside_the_main_thread_the_signal_handler_is_left_alone():
+    # Python delivers signals to the main thread only: a worker thread must not take SIGINT
     import threading
 
     from bilateral.interrupts import catch_interrupt
 
+    before = signal.getsignal(signal.SIGINT)
     seen = []
-    thread = threading.Thread(target=lambda: seen.append(catch_interrupt().__enter__()))
+
+    def worker():
+        with catch_interrupt() as flag:
+            seen.append((flag, signal.getsignal(signal.SIGINT)))
+
+    thread = threading.Thread(target=worker)
     thread.start()
     thread.join()
-    assert isinstance(seen[0], InterruptFlag) and not seen[0].raised
+    flag, during = seen[0]
+    assert isinstance(flag, InterruptFlag) and not flag.raised
+    assert during is before
+    # in the main thread the handler is replaced inside the block and put back after it
+    with catch_interrupt():
+        assert signal.getsignal(signal.SIGINT) is not before
+    assert signal.getsignal(signal.SIGINT) is before

@@ -112,7 +112,7 @@ def test_npz_and_mat_that_are_not_traces(tmp_path):
 
 
 def test_missing_file(tmp_path):
-    with pytest.raises(FileNotFoundError):
+    with pytest.raises(FileNotFoundError, match="No such trace file: .*none.parquet"):
         read_trace(tmp_path / "none.parquet")
 
 

@@ -39,7 +39,6 @@ def _with(data: dict, path: tuple[str, ...], key: str, value) -> dict:
     node = out
     for part in path:
         node = node.setdefault(part, {})
-        node = node if part != path[-1] else node
     node[key] = value
     return out
 

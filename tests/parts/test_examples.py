@@ -5,6 +5,7 @@ independently on the logged signals)."""
 from __future__ import annotations
 
 import json
+import os
 
 import numpy as np
 import pytest
@@ -153,3 +154,31 @@ def test_a_redefined_plugin_kernel_gets_a_loop_of_its_own(tmp_path):
     from bilateral.interaction.paper import paper_environment_force
 
     assert _source_tag(paper_environment_force) == ""  # the package's own: keyed by its hash
+
+
+def test_one_plugin_spelled_two_ways_is_loaded_once(tmp_path, capsys):
+    from bilateral.parts import REGISTRIES
+
+    wall = next(p for p in EXAMPLES if p.name == "wall_environment.py")
+    copy = tmp_path / "other_wall.py"  # the example under another part name
+    copy.write_text(wall.read_text().replace('name="wall"', 'name="other-wall"')
+                    .replace('Literal["wall"] = "wall"', 'Literal["other-wall"] = "other-wall"'))
+    saved = REGISTRIES["environments"].snapshot()
+    try:
+        relative = os.path.relpath(copy)
+        assert main(["--plugin", str(copy), "--plugin", relative, "list", "--parts"]) == 0
+        assert capsys.readouterr().out.count("  other-wall ") == 1
+    finally:
+        REGISTRIES["environments"].restore(saved)
+
+
+def test_a_plugin_that_registers_a_taken_name_is_named(tmp_path, capsys):
+    clash = tmp_path / "clash.py"
+    clash.write_text("from bilateral.channels.delay import IDEAL\n"
+                     "from bilateral.channels import register_channel\n"
+                     "register_channel(IDEAL)\n")
+    assert main(["--plugin", str(clash), "list"]) == 2
+    err = capsys.readouterr().err
+    assert "--plugin: importing" in err and "clash.py" in err and "registered already" in err
+    assert main(["--plugin", "", "list"]) == 2
+    assert "--plugin: expected a .py file" in capsys.readouterr().err

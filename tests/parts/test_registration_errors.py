@@ -192,3 +192,56 @@ def test_operators_and_environments_are_checked_at_registration():
         register_environment(Environment(**{**env, "force": lambda t, x, xd, p: None}))
     with pytest.raises(ParameterError, match="its spec's kind must default to 'test-other'"):
         register_environment(Environment(**{**env, "name": "test-other"}))
+
+
+def test_a_restored_registry_rebuilds_the_schema_it_was_derived_from():
+    # restoring and registering something else must not reuse the schema of what was there
+    from bilateral.scenario import controllers_model
+
+    before = CONTROLLER_PAIRS.snapshot(), CONTROLLER_TABLES.snapshot()
+    register_controller_pair(pair(name="pair-a", tables=(ControllerTable("ta", Table),),
+                                  reads={"ta": None}))
+    assert "ta" in controllers_model().model_fields
+    CONTROLLER_PAIRS.restore(before[0])
+    CONTROLLER_TABLES.restore(before[1])
+    register_controller_pair(pair(name="pair-b", tables=(ControllerTable("tb", Table),),
+                                  reads={"tb": None}))
+    fields = controllers_model().model_fields
+    assert "tb" in fields and "ta" not in fields
+
+
+def test_a_refused_pair_leaves_no_table_behind():
+    with pytest.raises(ParameterError, match="expected a non-empty word"):
+        register_controller_pair(pair(name="two words", tables=(ControllerTable("tz", Table),),
+                                      reads={"tz": None}))
+    assert "tz" not in CONTROLLER_TABLES
+
+
+def test_an_environment_whose_builder_returns_nothing_is_named():
+    import bilateral
+    from bilateral.errors import ScenarioError  # noqa: F401  (the same family of errors)
+
+    register_environment(Environment(name="test-env", summary="s", spec=DemoEnvironmentSpec,
+                                     build=lambda s: None, force=force))
+    sc = bilateral.load_scenario("paper-fig4", {"simulation.duration": 0.01,
+                                                "environment": {"kind": "test-env"}})
+    with pytest.raises(ParameterError, match="environment 'test-env': build returned NoneType "
+                                             "None; expected a finite 1-D array"):
+        bilateral.simulate(sc)
+
+
+def test_a_kernel_the_loop_cannot_compile_is_one_line_naming_the_parts():
+    import bilateral
+
+    @njit
+    def two_components(t, x, xd, p):
+        return 0.0, 0.0  # a wrench has three
+
+    register_environment(Environment(name="test-env", summary="s", spec=DemoEnvironmentSpec,
+                                     build=lambda s: np.zeros(1), force=two_components))
+    sc = bilateral.load_scenario("paper-fig4", {"simulation.duration": 0.01,
+                                                "environment": {"kind": "test-env"}})
+    with pytest.raises(ParameterError, match="environment.kind = 'test-env': the loop could "
+                                             "not be compiled with these parts") as err:
+        bilateral.simulate(sc)
+    assert "\n" not in str(err.value)

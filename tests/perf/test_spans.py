@@ -29,7 +29,7 @@ def _one_span(scenario):
 def test_spans_give_the_bits_of_one_span(name, span, monkeypatch):
     scenario = variant(name)
     whole, status, y = _one_span(scenario)
-    sub = bilateral.load_scenario("paper-fig4", {"simulation.duration": 2.0}).simulation.substeps
+    sub = scenario.simulation.substeps
     monkeypatch.setattr(spans, "SPAN_STEPS", span * sub)  # spans of `span` ticks
     trace = bilateral.simulate(scenario)
     assert np.array_equal(trace.data, whole)

@@ -43,6 +43,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from ..errors import BilateralWarning, ParameterError
+from ..scenario import Scenario, load_scenario, validate_scenario
 from ..validation import as_array
 from . import closed_loop as cl
 from .conditions import Analysis, StabilityGains, check_scenario, evaluate
@@ -294,8 +295,6 @@ def design_gains(alpha_m: float, alpha_s: float, lam: float = 1.0, delta: float 
         pass the base's values as the settings to keep them. The default base is a source of
         arms and simulation settings only: its values are replaced without a word.
     """
-    from ..scenario import Scenario, load_scenario, validate_scenario
-
     alpha_m = _scalar("alpha_m", alpha_m, 0.0, lo_open=True)
     alpha_s = _scalar("alpha_s", alpha_s)
     lam = _scalar("lambda", lam, 0.0, lo_open=True)

@@ -18,6 +18,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from ..simulate import simulate as run
 from .conditions import Analysis, check_scenario
 from .coverage import not_covered
 from .items import condition_items, plain
@@ -159,8 +160,6 @@ def check_report(scenario, delta: float = 0.5, case: str = "auto",
     if simulate or trace is not None:
         simulated = scenario
         if trace is None:
-            from ..simulate import simulate as run
-
             simulated = _simulation_scenario(scenario)
             trace = run(simulated)
         sim = simulated_checks(trace, analysis, simulated)

@@ -14,10 +14,11 @@ import importlib
 import importlib.util
 import os
 import sys
+import warnings
 from importlib.metadata import entry_points
 from pathlib import Path
 
-from .errors import ParameterError
+from .errors import BilateralWarning, ParameterError
 
 ENV_VAR = "BILATERAL_PLUGINS"
 ENTRY_POINT_GROUP = "bilateral.plugins"
@@ -44,6 +45,7 @@ def load_plugin(name_or_path: str):
         key = str(path.resolve())  # one plug-in, however its path is spelled
     if key in _LOADED:
         return _LOADED[key]
+    before = _registry_versions()
     try:
         if is_file:
             if not path.is_file():
@@ -75,7 +77,16 @@ def load_plugin(name_or_path: str):
         raise ParameterError(f"--plugin: importing {key!r} failed: "
                              f"{type(exc).__name__}: {exc}") from None
     _LOADED[key] = module
+    if _registry_versions() == before:
+        warnings.warn(f"--plugin: {key!r} registered no part (a plug-in calls register_... "
+                      "when it is imported)", BilateralWarning, stacklevel=2)
     return module
+
+
+def _registry_versions() -> tuple:
+    from .parts import REGISTRIES
+
+    return tuple(r.version for r in REGISTRIES.values())
 
 
 def named_plugins(extra=()) -> list[str]:

@@ -89,7 +89,9 @@ def main(argv: list[str] | None = None) -> int:
 
     argv = list(sys.argv[1:] if argv is None else argv)
     try:
-        load_plugins(_plugin_args(argv))  # before the parsers: their choices name the parts
+        with warnings.catch_warnings():
+            _one_line_warnings()
+            load_plugins(_plugin_args(argv))  # before the parsers: their choices name parts
     except (ParameterError, ParameterTypeError) as exc:
         print(f"bilateral: error: {exc}", file=sys.stderr)
         return EXIT_BAD_INPUT

@@ -182,3 +182,10 @@ def test_a_plugin_that_registers_a_taken_name_is_named(tmp_path, capsys):
     assert "--plugin: importing" in err and "clash.py" in err and "registered already" in err
     assert main(["--plugin", "", "list"]) == 2
     assert "--plugin: expected a .py file" in capsys.readouterr().err
+
+
+def test_a_plugin_that_registers_nothing_is_said_once(capsys):
+    # an importable module that defines no part: loaded, and the user is told in one line
+    assert main(["--plugin", "json", "list"]) == 0
+    err = capsys.readouterr().err
+    assert "'json' registered no part" in err and err.count("\n") == 1

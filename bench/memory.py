@@ -6,7 +6,7 @@ the kernel's peak counter (``/proc/self/clear_refs``), runs, and reports the pea
 (``VmHWM``) and the process's peak before the run (imports, and loading or compiling the
 machine code; ``ru_maxrss`` would not do: Linux carries it over from the parent across
 ``fork`` and ``exec``), next to the size of the logged trace,
-``ceil(n_steps / log_every) * 52 * 8`` bytes: the only part that grows with the duration.
+``(n_steps // log_every + 1) * 52 * 8`` bytes: the only part that grows with the duration.
 
     python bench/memory.py
 """

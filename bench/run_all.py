@@ -259,7 +259,7 @@ def render(r: dict, command: str) -> str:
     w("## Memory")
     w("")
     w("`bench/memory.py`, fresh processes with the compiled code warm. The trace is "
-      "`ceil(n_steps / log_every)` rows of 52 float64: 416 bytes per logged tick. Everything "
+      "`n_steps // log_every + 1` rows of 52 float64: 416 bytes per logged tick. Everything "
       "else is fixed (interpreter, libraries, compiled code) and does not grow with the run. "
       "The peak before the run is that of importing and loading the compiled code, or of "
       "compiling it where the table says so (the sources had changed: a fresh cache folder).")

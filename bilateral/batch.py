@@ -46,10 +46,10 @@ def default_workers() -> int:
 
 
 def log_bytes(scenario: Scenario) -> int:
-    """Memory [bytes] of one run's logged trace: ``ceil(n_steps / log_every)`` rows of
+    """Memory [bytes] of one run's logged trace: ``n_steps // log_every + 1`` rows of
     ``N_COLUMNS`` float64 values."""
     sim = scenario.simulation
-    rows = (sim.n_steps + sim.log_every - 1) // sim.log_every
+    rows = sim.n_steps // sim.log_every + 1
     return rows * N_COLUMNS * 8
 
 

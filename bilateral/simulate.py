@@ -60,8 +60,9 @@ class PackedRun(NamedTuple):
 
     @property
     def n_rows(self) -> int:
-        """Rows of a complete log: ``ceil(n_steps / log_every)``."""
-        return (self.n_steps + self.log_every - 1) // self.log_every
+        """Rows of a complete log: every ``log_every``-th tick from 0 to ``n_steps`` inclusive,
+        ``n_steps // log_every + 1``."""
+        return self.n_steps // self.log_every + 1
 
     @property
     def grid(self) -> tuple:

@@ -130,8 +130,10 @@ def run_loop(grid, y0, plant, forces, ctrl, chan, log, span, work):
 
     ``y0`` is the plant state at tick ``k_start``; ``work`` (:func:`work_buffers`) and the
     controller states carry over from the span before, so consecutive spans give the bits of
-    one call over all of them. ``log`` (C-contiguous) has at least ``ceil(n_steps /
-    log_every)`` rows; rows that are not reached are left untouched. Returns ``(rows, status,
+    one call over all of them. ``log`` (C-contiguous) has at least ``n_steps // log_every +
+    1`` rows (every logged tick from 0 to ``n_steps`` inclusive: the state at the end of the
+    run is the last row when ``n_steps`` is a multiple of ``log_every``); rows that are not
+    reached are left untouched. Returns ``(rows, status,
     t_fail, y)``: rows written since tick 0, a ``STATUS_*`` code, the time of the failure [s]
     (NaN if none) and the plant state at ``k_stop`` (the last good one after a failure).
     """
@@ -154,7 +156,9 @@ def run_loop(grid, y0, plant, forces, ctrl, chan, log, span, work):
     # divergence check reuses sin q2)
     tr_m, jac_m, xm, xdm = arm_task(y[0], y[1], y[2], y[3], y[4], y[5], kin_mt, xhome_mt)
     tr_s, jac_s, xs, xds = arm_task(y[6], y[7], y[8], y[9], y[10], y[11], kin_st, xhome_st)
-    for k in range(span[0], span[1]):
+    # the last span also measures and logs tick n_steps, the state at the end of the run (the
+    # commands of its row are those the controllers would apply next), without integrating
+    for k in range(span[0], span[1] + (1 if span[1] == n_steps else 0)):
         t = k * dt
         # 1. measurements; RK4 stage 1's mass-matrix factors need only the measured angles:
         # issued now, they execute under the controllers
@@ -186,6 +190,8 @@ def run_loop(grid, y0, plant, forces, ctrl, chan, log, span, work):
             log_row(flat, base, t, y, xm, xs, xdm, xds, fh, fe, mout, sout)
             rows += 1
             next_log += log_every
+        if k == n_steps:
+            break
         # 5. integrate the plant; the new state's kinematics are the next tick's measurement,
         # and give sin q2 for the check
         y_prev = y

@@ -118,7 +118,7 @@ class SimulationSpec(Spec):
         if abs(n - round(n)) > 1e-6 * max(1.0, n) or round(n) < 1:
             raise ValueError(f"duration: expected a whole number (>= 1) of control periods dt = "
                              f"{self.dt}, got duration/dt = {n:.6g}")
-        rows = -(-round(n) // self.log_every)
+        rows = round(n) // self.log_every + 1
         size = rows * LOG_ROW_BYTES
         if size > MAX_LOG_BYTES:
             raise ValueError(

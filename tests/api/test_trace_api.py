@@ -20,8 +20,9 @@ def test_every_group_is_an_attribute(trace):
     assert trace.groups == tuple(g[0] for g in GROUPS)
     for name in trace.groups:
         np.testing.assert_array_equal(getattr(trace, name), trace[name])
-    assert trace.xm.shape == (100, 3) and trace.theta.shape == (100, 6)
-    assert trace.t.shape == (100,)
+    # 100 ticks: rows at t_0 ... t_100, the last the state at the end of the run
+    assert trace.xm.shape == (101, 3) and trace.theta.shape == (101, 6)
+    assert trace.t.shape == (101,)
     # a view into data, as trace["xm"] is
     assert np.shares_memory(trace.fh, trace.data)
 
@@ -70,7 +71,7 @@ def test_to_dict(trace):
     assert not np.any(trace["xm_0"] == 99.0)
     g = trace.to_dict(groups=True)
     assert list(g) == list(trace.groups)
-    assert g["t"].shape == (100,) and g["xm"].shape == (100, 3)
+    assert g["t"].shape == (101,) and g["xm"].shape == (101, 3)
     assert not np.shares_memory(g["xm"], trace.data)
 
 

@@ -30,7 +30,7 @@ def test_model_based_is_the_proposed_law_without_adaptation_and_sliding_term():
         np.testing.assert_allclose(model_based[signal], proposed[signal], rtol=0, atol=1e-11)
     # the logged "estimate" is the nominal model, fixed
     np.testing.assert_array_equal(model_based["theta"],
-                                  np.broadcast_to(model_based["theta"][0], (2000, 6)))
+                                  np.broadcast_to(model_based["theta"][0], (2001, 6)))
     assert np.all(model_based["S"] == 0.0)
 
 

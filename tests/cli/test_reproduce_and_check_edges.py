@@ -25,7 +25,7 @@ def test_chattering_index_needs_every_tick():
     decimated = compute_metrics(simulate(s.replace(**{"simulation.log_every": 10})))
     assert full > 0
     assert decimated["chattering_index"] is None  # a decimated log would alias it
-    assert decimated["steps"] == 200
+    assert decimated["steps"] == 201  # every 10th of 2000 ticks, and the end
 
 
 def test_check_of_an_unbounded_loop_fails_instead_of_erroring(capsys):

@@ -26,9 +26,9 @@ def test_run_writes_documented_outputs(tmp_path, capsys):
     for col in ["t", "qm_0", "qs_2", "xm_0", "xs_1", "vm_2", "vs_0", "fh_0", "fe_1", "fm_2",
                 "fs_0", "am_1", "S_2", "theta_0", "theta_5"]:
         assert col in trace.columns, col
-    assert trace.n_rows == 1000
+    assert trace.n_rows == 1001  # 1000 ticks and the state at the end
     m = json.loads((out / "metrics.json").read_text())
-    assert m["status"] == "ok" and m["steps"] == 1000
+    assert m["status"] == "ok" and m["steps"] == 1001
     for key in ("rms_position_error", "rms_position_error_norm", "max_position_error",
                 "rms_velocity_error", "rms_force_error", "wall_time_s"):
         assert key in m

@@ -51,7 +51,7 @@ def test_no_trace_writes_metrics_and_scenario_only(tmp_path):
                            "force.png"]
     assert not any(p.name.startswith("trace") for p in out.iterdir())
     m = json.loads((out / "metrics.json").read_text())
-    assert m["status"] == "ok" and m["steps"] == 300
+    assert m["status"] == "ok" and m["steps"] == 301
 
 
 def test_no_trace_with_format_is_bad_input(tmp_path, capsys):

@@ -99,7 +99,7 @@ def test_matlab_example_runs_in_octave(workdir, tmp_path):
     script = (f"warning('off', 'all'); addpath('{tmp_path}');\n" + blocks("matlab")[0]
               + "\nassert(strcmp(s.meta_status, 'ok'));\n"
               "assert(strcmp(prov.scenario, 'paper-fig4'));\n"
-              "assert(isequal(size(xm), [2000 3]));\n"
+              "assert(isequal(size(xm), [2001 3]));\n"
               "assert(strcmp(cols{1}, 't') && strcmp(cols{2}, 'qm_0'));\n")
     proc = subprocess.run(["octave", "--no-gui", "--quiet", "--eval", script], cwd=workdir,
                           capture_output=True, text=True, timeout=120)

@@ -19,7 +19,7 @@ from bilateral.parts import REGISTRIES, SELECTORS, parts_text
 from bilateral.scenario import validate_scenario
 
 ROOT = Path(__file__).resolve().parents[2]
-SHORT = {"simulation": {"duration": 0.05}}  # 50 ticks: every kernel runs, nothing waits
+SHORT = {"simulation": {"duration": 0.05}}  # 50 ticks (51 rows): every kernel runs quickly
 
 
 def _data(kind: str, name: str) -> dict:
@@ -49,7 +49,7 @@ def test_every_part_runs_from_its_defaults_and_is_deterministic(kind, examples):
         scenario = validate_scenario(_data(kind, part.name))
         a, b = bilateral.simulate(scenario), bilateral.simulate(scenario)
         assert a.status == "ok", (part.name, a.cause)
-        assert a.n_rows == 50 and np.isfinite(a.data).all(), part.name
+        assert a.n_rows == 51 and np.isfinite(a.data).all(), part.name
         assert np.array_equal(a.data, b.data), part.name  # the same scenario, the same bits
 
 

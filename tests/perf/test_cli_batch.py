@@ -40,7 +40,7 @@ def test_sweep_grid_writes_one_row_per_run(tmp_path, capsys):
     assert row["scenario_sha256"] == sc.sha256()
     assert float(row["rms_position_error_norm"]) == m["rms_position_error_norm"]
     assert [float(row[f"rms_force_error_{i}"]) for i in range(3)] == m["rms_force_error"].tolist()
-    assert row["status"] == "ok" and int(row["steps"]) == 500
+    assert row["status"] == "ok" and int(row["steps"]) == 501
     manifest = json.loads((out / "batch.json").read_text())
     assert manifest["sweeps"] == {"controllers.slave.k_g": [1, 2],
                                   "controllers.slave.switching": ["sign", "saturation"]}

@@ -235,11 +235,12 @@ def test_plant_rhs_matches_reference(arm):
         assert np.array_equal(ref, got)
 
 
-def _reference_trace(scenario):
+def _reference_trace(scenario, ticks=None):
     r = pack_scenario(scenario)
-    log = np.full((r.n_rows, N_COLUMNS), np.nan)
+    n = r.n_steps if ticks is None else ticks
+    log = np.full((n // r.log_every + 1, N_COLUMNS), np.nan)
     rows, status, t_fail, y_last = ref_run_loop(
-        r.n_steps, r.dt, r.substeps, r.log_every, r.max_speed, SINGULARITY_TOL, r.y0,
+        n, r.dt, r.substeps, r.log_every, r.max_speed, SINGULARITY_TOL, r.y0,
         r.kin_m, r.theta_m, r.xhome_m, r.kin_s, r.theta_s, r.xhome_s,
         _packed_interaction(scenario),
         0, r.master_params, r.master_state0.copy(), 0, r.slave_params,
@@ -252,8 +253,15 @@ def test_loop_matches_reference_bit_for_bit(name):
     scenario = variant(name)
     data, status, t_fail, y_last = _reference_trace(scenario)
     trace = bilateral.simulate(scenario)
-    assert np.array_equal(trace.data, data)
+    assert np.array_equal(trace.data[:len(data)], data)
     assert np.array_equal(trace.last_state, y_last)
+    if trace.status == "ok":
+        # the end row (the state at t = duration, with the commands the controllers would
+        # apply next) is row n_steps of the reference run one tick longer
+        r = pack_scenario(scenario)
+        longer, *_ = _reference_trace(scenario, r.n_steps + 1)
+        assert trace.n_rows == len(data) + (r.n_steps % r.log_every == 0)
+        assert np.array_equal(trace.data, longer[:trace.n_rows])
     assert (trace.status == "ok") == (status == 0)
     assert np.array_equal(trace.t_fail, t_fail, equal_nan=True)
 

@@ -20,8 +20,9 @@ def full():
 @pytest.mark.parametrize("every", [1, 2, 7, 1000, 1999, 2000, 5000])
 def test_every_nth_row(full, every):
     trace = bilateral.simulate(variant("fig4", **{"simulation.log_every": every}))
-    # the plant and the controllers do not depend on what is logged: exact equality
-    assert trace.data.shape[0] == math.ceil(2000 / every)
+    # the plant and the controllers do not depend on what is logged: exact equality; rows at
+    # every multiple of `every` from tick 0 to tick 2000 (the end of the run) inclusive
+    assert trace.data.shape[0] == 2000 // every + 1
     assert np.array_equal(trace.data, full.data[::every])
     assert np.array_equal(trace.last_state, full.last_state)
 
@@ -42,5 +43,6 @@ def test_memory_is_bounded_by_log_every():
 
     hour = bilateral.load_scenario("paper-fig4", {"simulation.duration": 3600.0,
                                                   "simulation.log_every": 100})
-    # 3.6e6 ticks / 100 = 36,000 rows of 52 float64: 15 MB, independent of anything else
-    assert log_bytes(hour) == 36_000 * 52 * 8
+    # 3.6e6 ticks / 100 = 36,000 rows and the end row, of 52 float64: 15 MB, independent of
+    # anything else
+    assert log_bytes(hour) == 36_001 * 52 * 8

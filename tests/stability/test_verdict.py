@@ -314,7 +314,7 @@ def test_sliding_along_trace_needs_the_received_rows():
         sliding_along_trace(simulate(sc), sc)
     # check_report logs often enough itself (every tick here: gcd(5, 2) = 1)
     r = check_report(sc, simulate=True)
-    assert r.simulation.n_rows == 100 and r.simulation.sliding is not None
+    assert r.simulation.n_rows == 101 and r.simulation.sliding is not None
 
 
 # --- the Python API -----------------------------------------------------------------------

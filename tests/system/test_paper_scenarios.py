@@ -18,7 +18,7 @@ def test_builtins_are_listed():
 def test_paper_scenario_runs_and_slave_tracks(name):
     tr = simulate(load_scenario(name))
     assert tr.status == "ok", tr.cause
-    assert tr.n_rows == 20000
+    assert tr.n_rows == 20001  # 20,000 ticks and the state at the end
     m = compute_metrics(tr)
     amplitude = np.abs(tr["xm"]).max(axis=0)
     # "the slave tracks the master": RMS error under 5 % of the motion's amplitude per axis

@@ -11,7 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .interaction.models import Interaction
+from .interaction.models import Interaction, interaction_of
 from .robots.planar3r import Planar3R
 
 
@@ -37,10 +37,7 @@ def build_arm(spec) -> Arms:
 
 def build_interaction(scenario) -> Interaction:
     """The operator and environment of a scenario (``[interaction]``)."""
-    spec = scenario.interaction
-    a0 = spec.alpha_0
-    return Interaction(spec.lam, spec.alpha_m, spec.alpha_s, a0.amplitude, a0.frequency,
-                       a0.phase, a0.bias)
+    return interaction_of(scenario)
 
 
 def initial_joint_state(spec) -> tuple[np.ndarray, np.ndarray]:

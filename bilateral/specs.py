@@ -80,6 +80,13 @@ def positive_finite(value: float) -> float:
     return value
 
 
+def nonnegative_finite(value: float) -> float:
+    """``value`` if it is a finite number >= 0."""
+    if not math.isfinite(value) or value < 0:
+        raise ValueError(f"expected a finite value >= 0, got {value}")
+    return value
+
+
 def _holds_bool(value) -> bool:
     if isinstance(value, bool):
         return True

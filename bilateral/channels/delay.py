@@ -8,13 +8,13 @@ which is what a receiver that holds its last packet sees on a link that starts u
 
 from __future__ import annotations
 
-import math
 from typing import Literal
 
 import numpy as np
 from numba import njit
 from pydantic import field_validator
 
+from ..specs import nonnegative_finite
 from .registry import Channel, ChannelSetup, ChannelSpec, DirectionSetup, register_channel
 
 
@@ -50,12 +50,7 @@ class DelaySpec(ChannelSpec):
     kind: Literal["delay"] = "delay"
     delay: float = 0.0
 
-    @field_validator("delay")
-    @classmethod
-    def _delay(cls, v):
-        if not math.isfinite(v) or v < 0:
-            raise ValueError(f"expected a finite value >= 0, got {v}")
-        return v
+    _delay = field_validator("delay")(classmethod(lambda cls, v: nonnegative_finite(v)))
 
 
 class IdealSpec(ChannelSpec):

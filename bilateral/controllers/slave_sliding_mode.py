@@ -23,7 +23,6 @@ by :data:`STATE`; both are listed below, generated from their declarations.
 
 from __future__ import annotations
 
-import math
 import warnings
 from dataclasses import dataclass, field
 
@@ -32,7 +31,7 @@ from numba import njit
 from pydantic import field_validator, model_validator
 from typing import Literal
 
-from ..specs import Matrix, Spec, VectorOrScalar, spd, vec3_or_scalar
+from ..specs import Matrix, Spec, VectorOrScalar, positive_finite, spd, vec3_or_scalar
 
 from ..errors import BilateralWarning, ParameterError
 from ..validation import as_array, as_choice
@@ -196,12 +195,7 @@ class SlaveSpec(Spec):
             raise ValueError(f"expected values > 0, got {v}")
         return v
 
-    @field_validator("phi")
-    @classmethod
-    def _phi(cls, v):
-        if not math.isfinite(v) or v <= 0:
-            raise ValueError(f"expected a finite value > 0, got {v}")
-        return v
+    _phi = field_validator("phi")(classmethod(lambda cls, v: positive_finite(v)))
 
     @model_validator(mode="after")
     def _phi_read(self):

@@ -106,6 +106,14 @@ class Interaction:
         return out
 
 
+def interaction_of(scenario) -> Interaction:
+    """The paper's operator and environment of a scenario's ``[interaction]`` table."""
+    spec = scenario.interaction
+    a0 = spec.alpha_0
+    return Interaction(spec.lam, spec.alpha_m, spec.alpha_s, a0.amplitude, a0.frequency,
+                       a0.phase, a0.bias)
+
+
 def pack_interaction(interaction: Interaction) -> np.ndarray:
     """The packed float64 parameter array of ``interaction`` (layout in the module doc)."""
     return interaction.packed

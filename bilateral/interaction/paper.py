@@ -23,7 +23,7 @@ from numba import njit
 from ..layouts import offsets
 from .models import (
     IDX_ALPHA_M, IDX_ALPHA_S, IDX_AMPLITUDE, IDX_BIAS, IDX_FREQUENCY, IDX_LAMBDA, IDX_PHASE,
-    Interaction,
+    interaction_of,
 )
 from .registry import (
     Environment, EnvironmentSpec, Operator, OperatorSpec, register_environment,
@@ -62,16 +62,9 @@ class PaperEnvironmentSpec(EnvironmentSpec):
     kind: Literal["paper"] = "paper"
 
 
-def _interaction(scenario) -> Interaction:
-    spec = scenario.interaction
-    a0 = spec.alpha_0
-    return Interaction(spec.lam, spec.alpha_m, spec.alpha_s, a0.amplitude, a0.frequency,
-                       a0.phase, a0.bias)
-
-
 def build_paper_operator(scenario) -> np.ndarray:
     """The operator's parameters (:data:`OPERATOR_PARAMS`) from ``[interaction]``."""
-    inter = _interaction(scenario)
+    inter = interaction_of(scenario)
     p = inter.packed  # the values validated and packed once by Interaction
     out = np.empty(N_OPERATOR_PARAMS)
     out[OP_ALPHA_M] = p[IDX_ALPHA_M]
@@ -85,7 +78,7 @@ def build_paper_operator(scenario) -> np.ndarray:
 
 def build_paper_environment(scenario) -> np.ndarray:
     """The environment's parameters (:data:`ENVIRONMENT_PARAMS`) from ``[interaction]``."""
-    inter = _interaction(scenario)
+    inter = interaction_of(scenario)
     out = np.empty(N_ENVIRONMENT_PARAMS)
     out[ENV_ALPHA_S] = inter.packed[IDX_ALPHA_S]
     out[ENV_LAMBDA:ENV_LAMBDA + 9] = inter.packed[IDX_LAMBDA:IDX_LAMBDA + 9]

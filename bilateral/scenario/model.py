@@ -23,7 +23,10 @@ from pydantic import (
     model_validator,
 )
 
-from ..specs import Matrix, Spec, Vector3, VectorOrScalar, finite, spd, vec3_or_scalar
+from ..specs import (
+    Matrix, Spec, Vector3, VectorOrScalar, finite, nonnegative_finite, positive_finite, spd,
+    vec3_or_scalar,
+)
 from ..channels import CHANNELS, ChannelSpec
 from ..interaction import ENVIRONMENTS, OPERATORS, EnvironmentSpec, OperatorSpec
 from ..errors import ParameterError, ScenarioError
@@ -98,12 +101,8 @@ class SimulationSpec(Spec):
     max_joint_speed: float = 100.0
     max_integrator_steps: StrictInt = MAX_INTEGRATOR_STEPS
 
-    @field_validator("duration", "dt", "max_joint_speed")
-    @classmethod
-    def _positive(cls, v):
-        if not math.isfinite(v) or v <= 0:
-            raise ValueError(f"expected a finite value > 0, got {v}")
-        return v
+    _positive = field_validator("duration", "dt", "max_joint_speed")(
+        classmethod(lambda cls, v: positive_finite(v)))
 
     @field_validator("substeps", "log_every", "max_integrator_steps")
     @classmethod
@@ -164,12 +163,7 @@ class InteractionSpec(Spec):
 
     _l = field_validator("lam")(classmethod(lambda cls, v: spd(v)))
 
-    @field_validator("alpha_m")
-    @classmethod
-    def _alpha_m(cls, v):
-        if not math.isfinite(v) or v < 0:
-            raise ValueError(f"expected a finite value >= 0, got {v}")
-        return v
+    _alpha_m = field_validator("alpha_m")(classmethod(lambda cls, v: nonnegative_finite(v)))
 
     @field_validator("alpha_s")
     @classmethod

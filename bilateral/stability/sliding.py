@@ -50,6 +50,7 @@ from ..robots import planar3r_kernels as _pk
 from ..robots import task_space_kernels as _tk
 from ..robots.planar3r import Planar3R
 from ..plants import build_arm
+from ..channels.delay import delay_steps
 from ..validation import as_array, as_matrix3
 
 N_RANDOM = 32
@@ -553,7 +554,7 @@ def _delay_rows(trace, scenario) -> int:
         divide ``channel.delay / dt``): the signals the slave received are not in the trace.
     """
     sim = scenario.simulation
-    steps = int(round(scenario.channel.delay / sim.dt))
+    steps = delay_steps(scenario.channel, sim)
     every = int(sim.log_every)
     if steps % every:
         raise ParameterError(

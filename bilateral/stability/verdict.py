@@ -18,6 +18,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from ..channels.delay import delay_steps
 from ..simulate import simulate as run
 from .conditions import Analysis, check_scenario
 from .coverage import not_covered
@@ -121,7 +122,7 @@ def _simulation_scenario(scenario):
     slave received over a delayed channel are in the trace (``log_every`` divides the delay in
     ticks; logging does not change the numerics)."""
     sim = scenario.simulation
-    steps = int(round(scenario.channel.delay / sim.dt))
+    steps = delay_steps(scenario.channel, sim)
     g = math.gcd(steps, sim.log_every) if steps else sim.log_every
     return scenario if g == sim.log_every else scenario.replace(**{"simulation.log_every": g})
 

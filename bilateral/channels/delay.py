@@ -69,8 +69,8 @@ class IdealSpec(ChannelSpec):
 
 
 def delay_steps(spec, simulation) -> int:
-    """The delay in control ticks."""
-    return int(round(spec.delay / simulation.dt))
+    """The constant delay of a channel in control ticks (0 for a channel without one)."""
+    return int(round(getattr(spec, "delay", 0.0) / simulation.dt))
 
 
 def check_delay(spec, simulation) -> None:

@@ -138,7 +138,12 @@ def not_covered(scenario, analysis, uncertainty=None, simulation=None) -> tuple:
     tuple of Gap
     """
     gaps = []
-    delay = scenario.channel.delay
+    if scenario.channel.kind not in ("ideal", "delay"):
+        gaps.append(Gap("channel_model", f"channel.kind = {scenario.channel.kind!r}: Section IV "
+                        "assumes an ideal channel, and the checks along the trace take the "
+                        "slave's received signals as its constant delay would deliver them: "
+                        "this channel's behaviour is in none of them."))
+    delay = getattr(scenario.channel, "delay", 0.0)
     if delay > 0:
         where = ("the simulated checks do" if simulation is not None
                  else "only --simulate does")

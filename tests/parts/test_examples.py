@@ -189,3 +189,13 @@ def test_a_plugin_that_registers_nothing_is_said_once(capsys):
     assert main(["--plugin", "json", "list"]) == 0
     err = capsys.readouterr().err
     assert "'json' registered no part" in err and err.count("\n") == 1
+
+
+def test_check_on_a_plugin_channel_says_it_is_not_covered(examples, capsys):
+    # the Section IV analysis knows the ideal and the delayed channel only: another channel
+    # is named under "Not covered", never an AttributeError
+    status = main([*PLUGINS, "check", "paper-fig4", "--set", "channel.kind=sample-hold",
+                   "--set", "channel.period=5", "--json"])
+    report = json.loads(capsys.readouterr().out)
+    assert status in (0, 1)
+    assert "channel_model" in [g["key"] for g in report["not_covered"]]

@@ -167,7 +167,7 @@ def accuracy(duration: float) -> dict:
     ref_s = sampled_reference(sc)
     ref_c, ref_c_stats = continuous_run(sc, "DOP853", 1e-12, 1e-12)
     trace = bilateral.simulate(sc)
-    q_b = np.vstack([trace.data[:, 1:13], trace.last_state])
+    q_b = trace.data[:, 1:13]  # t_0 ... t_N: the last row is the state at the end of the run
     q_mj = MujocoLoop(sc).run(n)
     q_ivp, ivp_stats = continuous_run(sc, "RK45", 1e-6, 1e-6)
     return {

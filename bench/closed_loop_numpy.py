@@ -72,7 +72,8 @@ def model_of(scenario) -> Model:
     def mat(p, off):
         return p[off:off + 9].reshape(3, 3).copy()
 
-    if int(mp[mi._MODE]) != 1:
+    master_modes, slave_modes = dict(r.modes[0]), dict(r.modes[1])
+    if master_modes[mi.ADAPTATION_MODE.name] != mi.ADAPTATION_MODE.code("paper"):
         raise ValueError("closed_loop_numpy implements the printed adaptation law only")
     return Model(
         dt=r.dt, kin_m=r.kin_m, theta_m=r.theta_m, xhome_m=r.xhome_m, kin_s=r.kin_s,
@@ -82,7 +83,7 @@ def model_of(scenario) -> Model:
         Gi=mp[mi._GI:mi._GI + 36].reshape(6, 6).copy(), lam=mat(mp, mi._LAM),
         tmin=mp[mi._TMIN:mi._TMIN + 6].copy(), tmax=mp[mi._TMAX:mi._TMAX + 6].copy(),
         Md_s=mat(sp, sm._MD), Bd_s=mat(sp, sm._BD), Kd_s=mat(sp, sm._KD),
-        kg=sp[sm._KG:sm._KG + 3].copy(), switching=sm.SWITCHINGS[int(sp[sm._SW])],
+        kg=sp[sm._KG:sm._KG + 3].copy(), switching=sm.SWITCHING_MODE.choice(slave_modes[sm.SWITCHING_MODE.name]),
         phi=float(sp[sm._PHI]), alpha_m=float(ip[im.IDX_ALPHA_M]),
         alpha_s=float(ip[im.IDX_ALPHA_S]), amp=ip[im.IDX_AMPLITUDE:im.IDX_AMPLITUDE + 3].copy(),
         freq=ip[im.IDX_FREQUENCY:im.IDX_FREQUENCY + 3].copy(),

@@ -95,6 +95,10 @@ def count_tick() -> dict:
             slave_sliding_mode, vectors])
     # the plant kernels' force stubs, bound to the paper's models (as the assembly does)
     loop.operator_force = paper.paper_operator_force
+    # the steps' modes, bound as bilateral.modes.bind_modes binds them
+    for mod, modes in ((master_impedance, r.modes[0]), (slave_sliding_mode, r.modes[1])):
+        for name, code in modes:
+            setattr(mod, name, code)
     loop.environment_force = paper.paper_environment_force
 
     def tup(a):

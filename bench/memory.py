@@ -40,7 +40,8 @@ except OSError:
     reset = False
 trace = bilateral.simulate(sc)
 from bilateral.loop.assembly import loop_for
-compiled = sum(loop_for(sc).stats.cache_misses.values()) > 0
+from bilateral.simulate import pack_scenario
+compiled = sum(loop_for(sc, pack_scenario(sc).modes).stats.cache_misses.values()) > 0
 print(json.dumps({"compiled_here": compiled, "duration_s": duration, "log_every": every, "status": trace.status,
                   "rows": trace.n_rows, "trace_MB": log_bytes(sc) / 1e6,
                   "rss_before_MB": rss_before,

@@ -88,7 +88,7 @@ class _Group:
     """The runs of one combination of parts, stacked for the batch kernel, advanced span by
     span; logs into one buffer of its own (copied back unless the group is the whole batch)."""
 
-    def __init__(self, parts: tuple[str, str, str, str], runs: list[PackedRun], log, starts,
+    def __init__(self, parts: tuple[str, str, str, str, tuple], runs: list[PackedRun], log, starts,
                  ends, whole: bool):
         n = len(runs)
         self.runs, self.starts, self.ends, self.whole = runs, starts, ends, whole
@@ -114,7 +114,8 @@ class _Group:
         chan = _stack_direction(runs, 0) + _stack_direction(runs, 1)
         self.parts = parts
         self.kernel = compiled_batch(Parts(CONTROLLER_PAIRS.get(parts[0]), CHANNELS.get(parts[1]),
-                                           OPERATORS.get(parts[2]), ENVIRONMENTS.get(parts[3])))
+                                           OPERATORS.get(parts[2]), ENVIRONMENTS.get(parts[3]),
+                                           parts[4]))
         self.fixed = (grid, plant, (op, op_len, env, env_len), mp, mp_len, mstate, sp, sp_len,
                       sstate, chan)
         self.work = _stack_work(runs)
@@ -129,7 +130,7 @@ class _Group:
                             sp_len, sstate, chan, self.log, self.start, span, self.work,
                             self.rows, self.status, self.t_fail)
         except NumbaError as exc:
-            raise compile_failure(self.parts, exc) from None
+            raise compile_failure(self.parts[:4], exc) from None
 
     def store(self, log, rows, status, t_fail, y_last, index, reached: int) -> None:
         """Copy the group's results to the batch's arrays at ``index``; runs still going at
@@ -201,8 +202,8 @@ def simulate_batch(scenarios: Iterable, workers: int | None = None, *,
     t_fail = np.full(n, np.nan)
     y_last = np.empty((n, runs[0].y0.shape[0]))
     groups = {}
-    for i, r in enumerate(runs):  # one compiled kernel per combination of parts
-        groups.setdefault((r.pair, r.channel, r.operator, r.environment), []).append(i)
+    for i, r in enumerate(runs):  # one compiled kernel per combination of parts and modes
+        groups.setdefault((r.pair, r.channel, r.operator, r.environment, r.modes), []).append(i)
     built = [(np.asarray(members, dtype=np.int64),
               _Group(parts, [runs[i] for i in members], log, log_start[members],
                      log_start[np.asarray(members) + 1], len(members) == n))

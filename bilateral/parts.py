@@ -41,6 +41,12 @@ def _pair_lines(pair) -> list[str]:
         spec = CONTROLLER_TABLES.get(table).spec
         shown = _keys(spec) if keys is None else ", ".join(keys)
         lines.append(f"[controllers.{table}]: {shown}")
+    modes = [f"{side} {m.key} ({'|'.join(m.choices)})"
+             for side, declared in (("master", getattr(pair, "master_modes", ())),
+                                    ("slave", getattr(pair, "slave_modes", ())))
+             for m in declared]
+    if modes:
+        lines.append(f"modes (compiled in, docs/modes.md): {', '.join(modes)}")
     return lines
 
 

@@ -32,7 +32,9 @@ class PackedRun(NamedTuple):
 
     Built by :func:`pack_scenario`; the single run and the batch path
     (:func:`bilateral.simulate_batch`) both start from it, so they feed the loop the same
-    numbers (the log is allocated by the caller).
+    numbers (the log is allocated by the caller). ``modes`` are the controller pair's
+    (:attr:`~bilateral.controllers.registry.BuiltControllers.modes`): they select the
+    compiled loop, not an argument of it.
     """
 
     pair: str
@@ -58,6 +60,7 @@ class PackedRun(NamedTuple):
     slave_params: np.ndarray
     slave_state0: np.ndarray
     chan: ChannelSetup
+    modes: tuple = ((), ())
 
     @property
     def n_rows(self) -> int:
@@ -106,7 +109,7 @@ def pack_scenario(scenario: Scenario) -> PackedRun:
         env_params=built_params(ENVIRONMENTS.get(scenario.environment.kind), scenario),
         master_params=ctrl.master_params, master_state0=ctrl.master_state0,
         slave_params=ctrl.slave_params, slave_state0=ctrl.slave_state0,
-        chan=build_channel(scenario.channel, sim, seed=scenario.seed))
+        chan=build_channel(scenario.channel, sim, seed=scenario.seed), modes=ctrl.modes)
 
 
 def make_trace(scenario: Scenario, log: np.ndarray, rows: int, status: int, t_fail: float,
@@ -162,7 +165,7 @@ def simulate(scenario, *, raise_on_divergence: bool = False, progress=None) -> T
     run = pack_scenario(scenario)
     # every row up to ``rows`` is written by the loop; a diverged run is cut to ``rows``
     log = np.empty((run.n_rows, N_COLUMNS))
-    run_loop = loop_for(scenario)
+    run_loop = loop_for(scenario, run.modes)
     t0 = time.perf_counter()
     with catch_interrupt() as flag:
         rows, status, t_fail, y_last = run_in_spans(run_loop, run, log, flag=flag,

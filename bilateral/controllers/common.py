@@ -31,14 +31,15 @@ import numpy as np
 from numba import njit
 
 from ..errors import ParameterError
+from ..modes import Mode
 from ..robots.planar3r_kernels import N_THETA
 from ..robots.task_space_kernels import task_regressor_into
-from ..validation import as_array, as_choice, as_matrix3
+from ..validation import as_array, as_matrix3
 from .layout import MASTER_STATE_LAYOUT, N_MASTER_STATE, with_layouts
 from .vectors import mv
 
 __all__ = [
-    "COMPENSATIONS", "IMPEDANCE_GROUPS", "MODEL_GROUPS", "RECEIVED", "compensated_wrench_into",
+    "COMPENSATIONS", "COMPENSATION_MODE", "IMPEDANCE_GROUPS", "MODEL_GROUPS", "RECEIVED", "compensated_wrench_into",
     "compensation_code", "differences_into", "impedance_values", "master_state_with_model",
     "model_of", "model_values", "model_wrench_into", "mv", "nonnegative_diagonal",
     "received_derivatives_into",
@@ -111,9 +112,15 @@ def nonnegative_diagonal(name: str, value) -> np.ndarray:
     return np.diag(vec)
 
 
+COMPENSATION_MODE = Mode("COMPENSATION", "compensation", COMPENSATIONS,
+                         "how the task wrench u becomes the arm command (COMPENSATIONS)")
+"""The compensation of a PD-type baseline, a mode of its steps (:mod:`bilateral.modes`): each
+step's module sets ``COMPENSATION = UNSET`` and reads ``COMPENSATION``."""
+
+
 def compensation_code(value) -> int:
     """Index of ``value`` in :data:`COMPENSATIONS` (``ParameterError`` listing them otherwise)."""
-    return COMPENSATIONS.index(as_choice("compensation", value, COMPENSATIONS))
+    return COMPENSATION_MODE.code(value)
 
 
 def master_state_with_model(theta, x0=None, xs0=None, xds0=None) -> np.ndarray:

@@ -14,10 +14,10 @@ state's ``theta`` group is always the parameter estimate ``theta_hat`` (logged a
 
 Each controller module declares its packed parameters as one :class:`Layout` (its ``PARAMS``)
 and packs them with :meth:`Layout.pack`. A choice among named options (an adaptation law, a
-compensation, a switching function) is stored in that float64 array as its index, a small
-integer, which float64 holds exactly and ``int(p[OFFSET])`` reads back exactly: every step
-keeps the registered signature ``(t, state, inputs, params, dt, out, meas)`` with one parameter
-array, and the loop passes every pair's parameters the same way.
+compensation, a switching function) is not a parameter: it is a mode, a module-level int the
+step reads and the assembly binds per scenario (:mod:`bilateral.modes`), so every step keeps
+the registered signature ``(t, state, inputs, params, dt, out, meas)`` with one float64
+parameter array and pays for no choice it was not given.
 """
 
 from __future__ import annotations

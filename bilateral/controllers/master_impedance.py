@@ -31,7 +31,9 @@ The laws are integrated by forward Euler at the control rate.
 
 The packed parameters are laid out by :data:`PARAMS`, the controller's part of the master state
 (besides ``theta`` = ``theta_hat`` and ``xr`` = ``x_r`` of :mod:`.layout`) by :data:`STATE`;
-both are listed below, generated from their declarations.
+both are listed below, generated from their declarations. The law and the projection are modes
+(:data:`ADAPTATION_MODE`, :data:`PROJECTION_MODE`), compiled into the step
+(:mod:`bilateral.modes`), not parameters.
 """
 
 from __future__ import annotations
@@ -46,24 +48,35 @@ from typing import Literal, Union
 from ..specs import Matrix, Spec, finite, spd
 
 from ..errors import ParameterError
+from ..modes import UNSET, Mode, bind_modes, mode_values
 from ..robots.planar3r_kernels import N_THETA
-from ..validation import as_array, as_choice, as_matrix3
+from ..validation import as_array, as_matrix3
 from .common import IMPEDANCE_GROUPS, impedance_values
 from .layout import (
-    MASTER_IN_Q, MASTER_STATE_LAYOUT, MASTER_STATE_THETA, MASTER_STATE_XR, N_MASTER_STATE, Layout,
+    MASTER_STATE_LAYOUT, MASTER_STATE_THETA, MASTER_STATE_XR, N_MASTER_STATE, Layout,
     with_layouts,
 )
 from .vectors import (
-    add3, arm_trig3, dot6, euler3, master_input_values, mv3, put3, regressor3, regressor_dot,
+    add3, dot6, euler3, master_input_values, mv3, put3, regressor3, regressor_dot,
     regressor_t_dot, sub3, vec3, vec6, write_master,
 )
 
 ADAPTATIONS = ("off", "paper", "reference")
 
+ADAPTATION_MODE = Mode("ADAPTATION", "adaptation", ADAPTATIONS,
+                       "the adaptation law of theta_hat (module doc)")
+"""The master's adaptation law, a mode of :func:`master_impedance_step_trig`."""
+
+PROJECTION_MODE = Mode("PROJECTION", "projection", ("off", "on"),
+                       "whether theta_hat is kept in [theta_min, theta_max]")
+"""Whether the update projects ``theta_hat`` onto its box, a mode of the step."""
+
+ADAPTATION = UNSET
+PROJECTION = UNSET
+# the step's modes (bilateral.modes): unset in the template, bound per scenario
+
 PARAMS = Layout("master impedance parameters", (
     *IMPEDANCE_GROUPS,
-    ("adaptation", 1, "index of the law in ADAPTATIONS [-] (0 off, 1 paper, 2 reference)"),
-    ("projection", 1, "1 to keep theta_hat in [theta_min, theta_max], 0 not to [-]"),
     ("gamma_inv", N_THETA * N_THETA, "Gamma^-1, 6x6 row-major (the inverse adaptation gain)"),
     ("lam", 9, "lambda of r_m = xd_m + lambda x_m, 3x3 row-major [1/s]"),
     ("lambda_r", 9, "Lambda_r of the reference law, 3x3 row-major [1/s]"),
@@ -81,7 +94,7 @@ STATE = MASTER_STATE_LAYOUT.sub("own", "master impedance state (its own part)", 
 
 _P = PARAMS.offset
 _MD, _BD, _KD, _MDI = _P["M_d"], _P["B_d"], _P["K_d"], _P["M_d_inv"]
-_MODE, _PROJ, _GI = _P["adaptation"], _P["projection"], _P["gamma_inv"]
+_GI = _P["gamma_inv"]
 _LAM, _LR, _KDD = _P["lam"], _P["lambda_r"], _P["k_d"]
 _TMIN, _TMAX, _KIN = _P["theta_min"], _P["theta_max"], _P["lengths"]
 N_PARAMS = PARAMS.size
@@ -131,6 +144,13 @@ class MasterImpedance:
         Projection box [kg m^2]; default ``0.1 theta0`` and ``10 theta0``.
     lengths : array-like, shape (3,)
         Link lengths used for the Jacobian [m].
+
+    Attributes
+    ----------
+    packed : ndarray
+        The parameters, laid out by :data:`PARAMS`.
+    modes : dict of str to int
+        The codes of :data:`ADAPTATION_MODE` and :data:`PROJECTION_MODE`.
     """
 
     M_d: object
@@ -147,10 +167,12 @@ class MasterImpedance:
     theta_min: object = None
     theta_max: object = None
     packed: np.ndarray = field(init=False, repr=False, compare=False)
+    modes: dict = field(init=False, repr=False, compare=False)
 
     def __post_init__(self):
         values = impedance_values(self.M_d, self.B_d, self.K_d)
-        adaptation = ADAPTATIONS.index(as_choice("adaptation", self.adaptation, ADAPTATIONS))
+        modes = {ADAPTATION_MODE.name: ADAPTATION_MODE.code(self.adaptation),
+                 PROJECTION_MODE.name: int(bool(self.projection))}
         gamma_inv = np.linalg.inv(_gamma_matrix(self.gamma))
         lam = as_matrix3("lambda", self.lam, spd=True)
         lambda_r = as_matrix3("lambda_r", self.lambda_r, spd=True)
@@ -163,11 +185,15 @@ class MasterImpedance:
         if np.any(lo > hi):
             raise ParameterError(f"theta_min: expected theta_min <= theta_max, got "
                                  f"{lo.tolist()} and {hi.tolist()}")
-        p = PARAMS.pack(**values, adaptation=adaptation,
-                        projection=1.0 if bool(self.projection) else 0.0, gamma_inv=gamma_inv,
-                        lam=lam, lambda_r=lambda_r, k_d=k_d, theta_min=lo, theta_max=hi,
+        p = PARAMS.pack(**values, gamma_inv=gamma_inv, lam=lam, lambda_r=lambda_r, k_d=k_d, theta_min=lo, theta_max=hi,
                         lengths=as_array("lengths", self.lengths, (3,)))
         object.__setattr__(self, "packed", p)
+        object.__setattr__(self, "modes", modes)
+
+    @property
+    def step(self):
+        """:func:`master_impedance_step_trig` compiled for :attr:`modes`."""
+        return bind_modes(master_impedance_step_trig, mode_values(self.modes))
 
     def initial_state(self, x0) -> np.ndarray:
         """Controller state at ``t = 0``: ``theta_hat = theta0``, ``x_r = x0``, ``xd_r = 0``."""
@@ -193,21 +219,19 @@ def impedance_acceleration_into(p, xd, x_rel, force, out):
 
 
 @njit(cache=True)
-def master_impedance_step(t, state, inputs, p, dt, out):
-    """One control tick of the master: writes ``f_m``, ``a_m`` into ``out``, updates ``state``
-    (``theta_hat``, ``x_r`` and :data:`STATE`). Allocation-free: every intermediate is a float
-    or a tuple."""
-    master_impedance_step_trig(t, state, inputs, p, dt, out,
-                               arm_trig3(vec3(inputs, MASTER_IN_Q)))
-
-
-@njit(cache=True)
 def master_impedance_step_trig(t, state, inputs, p, dt, out, trig):
-    """:func:`master_impedance_step` given ``trig = arm_trig(q_m)`` (the simulator has it from
-    its measurement); bit-identical."""
+    """One control tick of the master: writes ``f_m``, ``a_m`` into ``out``, updates ``state``
+    (``theta_hat``, ``x_r`` and :data:`STATE`), given ``trig = arm_trig(q_m)`` (the simulator
+    has it from its measurement). Allocation-free: every intermediate is a float or a tuple.
+
+    A template until its modes are bound (:attr:`MasterImpedance.step`,
+    :func:`bilateral.modes.bind_modes`)."""
+    if ADAPTATION == UNSET or PROJECTION == UNSET:
+        raise ValueError("master_impedance_step_trig is a template: bind its modes "
+                         "(MasterImpedance.step, bilateral.modes.bind_modes)")
     x, xd, _, qd, fh, xs, fe = master_input_values(inputs)
     kin = vec3(p, _KIN)
-    mode = int(p[_MODE])
+    mode = ADAPTATION
     theta = vec6(state, MASTER_STATE_THETA)
     xr = vec3(state, MASTER_STATE_XR)
     xdr = vec3(state, _XDR)
@@ -234,7 +258,7 @@ def master_impedance_step_trig(t, state, inputs, p, dt, out, trig):
     if mode != 0:
         # theta_hat += -dt Gamma^-1 Y^T drive, then the optional projection onto the box
         g = regressor_t_dot(Y, drive)
-        proj = p[_PROJ] != 0.0
+        proj = PROJECTION != 0
         for k in range(N_THETA):
             th = theta[k] - dt * dot6(p, _GI + N_THETA * k, g)
             if proj:

@@ -33,9 +33,10 @@ from .registry import (
 )
 from ..validation import as_array, as_matrix3
 from .common import (
-    MODEL_GROUPS, Compensation, compensated_wrench_into, compensation_code, differences_into,
-    master_state_with_model, model_of, model_values, mv, nonnegative_diagonal,
+    COMPENSATION_MODE, MODEL_GROUPS, Compensation, compensated_wrench_into, compensation_code,
+    differences_into, master_state_with_model, model_of, model_values, mv, nonnegative_diagonal,
 )
+from ..modes import UNSET
 from .layout import N_SLAVE_STATE, Layout, with_layouts
 from .vectors import (
     ZERO3, master_input_values, mv3, scale3, slave_input_views, sub3, write_master, write_slave,
@@ -51,7 +52,6 @@ SLAVE_PARAMS = Layout("position-force slave parameters", (
     ("kp", 9, "position gain K_p, 3x3 row-major [N/m] (rotational axis [N m/rad])"),
     ("kd", 9, "velocity gain K_d, 3x3 row-major [N s/m] (rotational axis [N m s/rad])"),
     ("M_n_inv", 9, "M_n^-1, 3x3 row-major [1/kg]"),
-    ("compensation", 1, "index of the compensation in COMPENSATIONS [-]"),
     *MODEL_GROUPS,
 ))
 """The slave's packed parameters (``slave_packed`` of :class:`PositionForce`)."""
@@ -59,9 +59,11 @@ SLAVE_PARAMS = Layout("position-force slave parameters", (
 _M_KF, _M_B = MASTER_PARAMS.offset["k_f"], MASTER_PARAMS.offset["b"]
 N_MASTER_PARAMS = MASTER_PARAMS.size
 _P = SLAVE_PARAMS.offset
-_KP, _KD, _MNI, _MODE = _P["kp"], _P["kd"], _P["M_n_inv"], _P["compensation"]
+_KP, _KD, _MNI = _P["kp"], _P["kd"], _P["M_n_inv"]
 _THETA, _KIN = _P["theta"], _P["lengths"]
 N_SLAVE_PARAMS = SLAVE_PARAMS.size
+
+COMPENSATION = UNSET  # the slave step's mode (COMPENSATION_MODE): unset in the template
 
 
 @dataclass(frozen=True)
@@ -89,6 +91,13 @@ class PositionForce:
         Nominal base parameters [kg m^2] (the master's is only logged).
     lengths_s : array-like, shape (3,)
         The slave's link lengths [m].
+
+    Attributes
+    ----------
+    master_packed, slave_packed : ndarray
+        Each side's parameters, laid out by :data:`MASTER_PARAMS`, :data:`SLAVE_PARAMS`.
+    modes : dict of str to int
+        The code of :data:`~.common.COMPENSATION_MODE` (the slave's).
     """
 
     kp: object
@@ -102,15 +111,17 @@ class PositionForce:
     lengths_s: object
     master_packed: np.ndarray = field(init=False, repr=False, compare=False)
     slave_packed: np.ndarray = field(init=False, repr=False, compare=False)
+    modes: dict = field(init=False, repr=False, compare=False)
 
     def __post_init__(self):
+        object.__setattr__(self, "modes", {COMPENSATION_MODE.name:
+                                           compensation_code(self.compensation)})
         pm = MASTER_PARAMS.pack(k_f=float(as_array("k_f", self.k_f, ())),
                                 b=nonnegative_diagonal("b_m", self.b_m))
         kp = as_matrix3("kp", self.kp, spd=True)
         kd = as_matrix3("kd", self.kd, spd=True)
         mn = as_matrix3("M_n", self.M_n, spd=True)
         ps = SLAVE_PARAMS.pack(kp=kp, kd=kd, M_n_inv=np.linalg.inv(mn),
-                               compensation=compensation_code(self.compensation),
                                **model_values(self.theta_s, self.lengths_s))
         object.__setattr__(self, "master_packed", pm)
         object.__setattr__(self, "slave_packed", ps)
@@ -134,6 +145,9 @@ def position_force_master_step(t, state, inputs, p, dt, out, meas):
 @njit(cache=True)
 def position_force_slave_step(t, state, inputs, p, dt, out, meas):
     """One tick of the position-servo slave: writes ``f_s`` and ``S = 0`` into ``out``."""
+    if COMPENSATION == UNSET:
+        raise ValueError("the position-force slave step is a template: bind its mode "
+                         "(PositionForce.modes, bilateral.modes.bind_modes)")
     xs, xds, q, qd, _, xm, xdm, _ = slave_input_views(inputs)
     e = np.empty(3)
     ed = np.empty(3)
@@ -143,7 +157,7 @@ def position_force_slave_step(t, state, inputs, p, dt, out, meas):
     for i in range(3):
         u[i] = mv(p, _KP, e, i) + mv(p, _KD, ed, i)
     theta, kin = model_of(p, _THETA, _KIN)
-    compensated_wrench_into(int(p[_MODE]), q, qd, xds, u, p, _MNI, theta, kin, f)
+    compensated_wrench_into(COMPENSATION, q, qd, xds, u, p, _MNI, theta, kin, f)
     write_slave(out, f, ZERO3)
 
 
@@ -180,7 +194,8 @@ def build_position_force(scenario, master, slave, interaction) -> BuiltControlle
                          master.nominal.theta, slave.nominal.theta, slave.nominal.kin)
     xm0, _, _ = initial_task_state(scenario, master, slave)
     return BuiltControllers(pair.master_packed, pair.master_initial_state(xm0),
-                            pair.slave_packed, pair.slave_initial_state(), pair, pair)
+                            pair.slave_packed, pair.slave_initial_state(), pair, pair,
+                            slave_modes=pair.modes)
 
 
 POSITION_FORCE = register_controller_pair(ControllerPair(
@@ -193,6 +208,7 @@ POSITION_FORCE = register_controller_pair(ControllerPair(
     tables=(ControllerTable("position_force", PositionForceSpec, "position-force gains"),),
     docs="docs/baselines.md",
     module=__name__,
+    slave_modes=(COMPENSATION_MODE,),
 ))
 
 

@@ -39,10 +39,11 @@ from .registry import (
 )
 from ..validation import as_matrix3
 from .common import (
-    MODEL_GROUPS, Compensation, compensated_wrench_into, compensation_code, differences_into,
-    master_state_with_model, model_of, model_values, mv, nonnegative_diagonal,
+    COMPENSATION_MODE, MODEL_GROUPS, Compensation, compensated_wrench_into, compensation_code,
+    differences_into, master_state_with_model, model_of, model_values, mv, nonnegative_diagonal,
     received_derivatives_into,
 )
+from ..modes import UNSET
 from .layout import N_SLAVE_STATE, Layout, with_layouts
 from .vectors import ZERO3, master_input_views, mv3, slave_input_views, write_master, write_slave
 
@@ -51,7 +52,6 @@ PARAMS = Layout("position-position parameters, master and slave alike", (
     ("kd", 9, "coupling damping K_d, 3x3 row-major [N s/m] (rotational axis [N m s/rad])"),
     ("b", 9, "the side's local damping B_m or B_s, diagonal 3x3 row-major [N s/m]"),
     ("M_n_inv", 9, "M_n^-1, 3x3 row-major [1/kg]"),
-    ("compensation", 1, "index of the compensation in COMPENSATIONS [-]"),
     *MODEL_GROUPS,
 ))
 """The packed parameters of either side (``master_packed``, ``slave_packed`` of
@@ -59,8 +59,10 @@ PARAMS = Layout("position-position parameters, master and slave alike", (
 
 _P = PARAMS.offset
 _KP, _KD, _B, _MNI = _P["kp"], _P["kd"], _P["b"], _P["M_n_inv"]
-_MODE, _THETA, _KIN = _P["compensation"], _P["theta"], _P["lengths"]
+_THETA, _KIN = _P["theta"], _P["lengths"]
 N_PARAMS = PARAMS.size
+
+COMPENSATION = UNSET  # both steps' mode (COMPENSATION_MODE): unset in the template
 
 
 @dataclass(frozen=True)
@@ -84,6 +86,13 @@ class PositionPosition:
         Nominal base parameters of master and slave [kg m^2].
     lengths_m, lengths_s : array-like, shape (3,)
         Link lengths [m].
+
+    Attributes
+    ----------
+    master_packed, slave_packed : ndarray
+        Each side's parameters, laid out by :data:`PARAMS`.
+    modes : dict of str to int
+        The code of :data:`~.common.COMPENSATION_MODE`, both sides'.
     """
 
     kp: object
@@ -98,8 +107,11 @@ class PositionPosition:
     lengths_s: object
     master_packed: np.ndarray = field(init=False, repr=False, compare=False)
     slave_packed: np.ndarray = field(init=False, repr=False, compare=False)
+    modes: dict = field(init=False, repr=False, compare=False)
 
     def __post_init__(self):
+        object.__setattr__(self, "modes", {COMPENSATION_MODE.name:
+                                           compensation_code(self.compensation)})
         for side, b, theta, lengths in (("master", self.b_m, self.theta_m, self.lengths_m),
                                         ("slave", self.b_s, self.theta_s, self.lengths_s)):
             kp = as_matrix3("kp", self.kp, spd=True)
@@ -107,7 +119,6 @@ class PositionPosition:
             b = nonnegative_diagonal("b_m" if side == "master" else "b_s", b)
             mn = as_matrix3("M_n", self.M_n, spd=True)
             p = PARAMS.pack(kp=kp, kd=kd, b=b, M_n_inv=np.linalg.inv(mn),
-                            compensation=compensation_code(self.compensation),
                             **model_values(theta, lengths))
             object.__setattr__(self, f"{side}_packed", p)
 
@@ -129,6 +140,9 @@ def position_position_master_step(t, state, inputs, p, dt, out, meas):
     use it). The state's :data:`~.common.RECEIVED` slots: the differentiator of the received
     ``x_s``.
     """
+    if COMPENSATION == UNSET:
+        raise ValueError("a position-position step is a template: bind its mode "
+                         "(PositionPosition.modes, bilateral.modes.bind_modes)")
     x, xd, q, qd, _, xs, _ = master_input_views(inputs)
     vs = np.empty(3)
     acc = np.empty(3)
@@ -140,7 +154,7 @@ def position_position_master_step(t, state, inputs, p, dt, out, meas):
     differences_into(xs, x, vs, xd, e, ed)
     for i in range(3):
         u[i] = mv(p, _KP, e, i) + mv(p, _KD, ed, i) - mv(p, _B, xd, i)
-    mode = int(p[_MODE])
+    mode = COMPENSATION
     theta, kin = model_of(p, _THETA, _KIN)
     compensated_wrench_into(mode, q, qd, xd, u, p, _MNI, theta, kin, f)
     write_master(out, state, f, mv3(p, _MNI, u) if mode == 2 else ZERO3, x)
@@ -149,6 +163,9 @@ def position_position_master_step(t, state, inputs, p, dt, out, meas):
 @njit(cache=True)
 def position_position_slave_step(t, state, inputs, p, dt, out, meas):
     """One tick of the position-position slave: writes ``f_s`` and ``S = 0`` into ``out``."""
+    if COMPENSATION == UNSET:
+        raise ValueError("a position-position step is a template: bind its mode "
+                         "(PositionPosition.modes, bilateral.modes.bind_modes)")
     xs, xds, q, qd, _, xm, xdm, _ = slave_input_views(inputs)
     e = np.empty(3)
     ed = np.empty(3)
@@ -158,7 +175,7 @@ def position_position_slave_step(t, state, inputs, p, dt, out, meas):
     for i in range(3):
         u[i] = mv(p, _KP, e, i) + mv(p, _KD, ed, i) - mv(p, _B, xds, i)
     theta, kin = model_of(p, _THETA, _KIN)
-    compensated_wrench_into(int(p[_MODE]), q, qd, xds, u, p, _MNI, theta, kin, f)
+    compensated_wrench_into(COMPENSATION, q, qd, xds, u, p, _MNI, theta, kin, f)
     write_slave(out, f, ZERO3)
 
 
@@ -197,7 +214,8 @@ def build_position_position(scenario, master, slave, interaction) -> BuiltContro
                             slave.nominal.kin)
     xm0, xs0, xds0 = initial_task_state(scenario, master, slave)
     return BuiltControllers(pair.master_packed, pair.master_initial_state(xm0, xs0, xds0),
-                            pair.slave_packed, pair.slave_initial_state(), pair, pair)
+                            pair.slave_packed, pair.slave_initial_state(), pair, pair,
+                            master_modes=pair.modes, slave_modes=pair.modes)
 
 
 POSITION_POSITION = register_controller_pair(ControllerPair(
@@ -211,6 +229,8 @@ POSITION_POSITION = register_controller_pair(ControllerPair(
                             "position-position gains"),),
     docs="docs/baselines.md",
     module=__name__,
+    master_modes=(COMPENSATION_MODE,),
+    slave_modes=(COMPENSATION_MODE,),
 ))
 
 

@@ -12,11 +12,15 @@ from __future__ import annotations
 import numpy as np
 
 from ..plants import initial_joint_state
-from .master_impedance import MasterImpedance, MasterSpec, master_impedance_step_trig
+from .master_impedance import (
+    ADAPTATION_MODE, PROJECTION_MODE, MasterImpedance, MasterSpec, master_impedance_step_trig,
+)
 from .registry import (
     BuiltControllers, ControllerPair, ControllerTable, register_controller_pair,
 )
-from .slave_sliding_mode import SlaveSpec, SlidingModeImpedance, sliding_mode_step_trig
+from .slave_sliding_mode import (
+    SWITCHING_MODE, SlaveSpec, SlidingModeImpedance, sliding_mode_step_trig,
+)
 
 
 def build_proposed(scenario, master, slave, interaction) -> BuiltControllers:
@@ -36,7 +40,8 @@ def build_proposed(scenario, master, slave, interaction) -> BuiltControllers:
         M_d=ss.M_d, B_d=ss.B_d, K_d=ss.K_d, theta=slave.nominal.theta,
         lengths=slave.nominal.kin, k_g=ss.k_g, switching=ss.switching, phi=ss.phi)
     x0 = master.true.task_position(initial_joint_state(scenario.master)[0])
-    return BuiltControllers(m.packed, m.initial_state(x0), s.packed, s.initial_state(), m, s)
+    return BuiltControllers(m.packed, m.initial_state(x0), s.packed, s.initial_state(), m, s,
+                            master_modes=m.modes, slave_modes=s.modes)
 
 
 PROPOSED = register_controller_pair(ControllerPair(
@@ -50,4 +55,6 @@ PROPOSED = register_controller_pair(ControllerPair(
             ControllerTable("slave", SlaveSpec, "the slave's sliding-mode controller")),
     docs="docs/paper-notes.md",
     module=__name__,
+    master_modes=(ADAPTATION_MODE, PROJECTION_MODE),
+    slave_modes=(SWITCHING_MODE,),
 ))

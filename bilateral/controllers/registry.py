@@ -19,7 +19,9 @@ A controller pair is a master controller and a slave controller that run togethe
   (written), and the arm's measured sines and cosines
   (:func:`~bilateral.robots.planar3r_kernels.arm_trig` of its joint angles), which a step may
   use instead of computing them again. Layouts of ``inputs``, ``out`` and ``state``:
-  :mod:`bilateral.controllers.layout`.
+  :mod:`bilateral.controllers.layout`;
+- ``master_modes``, ``slave_modes``: the :class:`~bilateral.modes.Mode` of each step (its
+  named choices, compiled in: :mod:`bilateral.modes`); the builder returns their codes.
 
 The scenario schema (``kind``'s choices, the tables and their validation) is generated from
 this registry (:mod:`bilateral.scenario`), and the compiled loop is specialised per pair
@@ -30,10 +32,12 @@ from __future__ import annotations
 
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
+from dataclasses import replace as with_fields
 
 import numpy as np
 
 from ..errors import ParameterError, ParameterTypeError
+from ..modes import Mode, ModeValues, bind_modes, check_modes
 from ..registry import Registry, check_kernel
 from ..specs import Spec
 from .layout import N_MASTER_STATE, N_SLAVE_STATE
@@ -64,6 +68,10 @@ class BuiltControllers:
         Controller states at ``t = 0``.
     master, slave : object
         The parameter objects the arrays were packed from (for analysis and reports).
+    master_modes, slave_modes : mapping of str to int
+        The code of each mode the pair declares for that side (:mod:`bilateral.modes`), by
+        the mode's global name; canonical :data:`~bilateral.modes.ModeValues` after
+        :func:`check_built`.
     """
 
     master_params: np.ndarray
@@ -72,6 +80,13 @@ class BuiltControllers:
     slave_state0: np.ndarray
     master: object = None
     slave: object = None
+    master_modes: Mapping[str, int] | ModeValues = ()
+    slave_modes: Mapping[str, int] | ModeValues = ()
+
+    @property
+    def modes(self) -> tuple[ModeValues, ModeValues]:
+        """``(master modes, slave modes)`` (as given; canonical after :func:`check_built`)."""
+        return (self.master_modes, self.slave_modes)
 
 
 @dataclass(frozen=True)
@@ -87,6 +102,14 @@ class ControllerPair:
     tables: tuple[ControllerTable, ...] = ()
     docs: str = ""
     module: str = field(default="", compare=False)
+    master_modes: tuple[Mode, ...] = ()
+    slave_modes: tuple[Mode, ...] = ()
+
+    def steps(self, modes: tuple[ModeValues, ModeValues] = ((), ())) -> tuple:
+        """``(master_step, slave_step)`` compiled with ``modes`` bound
+        (:attr:`BuiltControllers.modes` after :func:`check_built`; see
+        :func:`bilateral.modes.bind_modes`)."""
+        return bind_modes(self.master_step, modes[0]), bind_modes(self.slave_step, modes[1])
 
 
 CONTROLLER_TABLES: Registry[ControllerTable] = Registry("controller table", "controllers")
@@ -112,6 +135,15 @@ def register_controller_pair(pair: ControllerPair, *, replace: bool = False) -> 
                                  f"{type(pair).__name__}")
     check_kernel("controller pair", pair.name, "master_step", pair.master_step, STEP_PARAMETERS)
     check_kernel("controller pair", pair.name, "slave_step", pair.slave_step, STEP_PARAMETERS)
+    for which, step, modes in (("master_step", pair.master_step, pair.master_modes),
+                               ("slave_step", pair.slave_step, pair.slave_modes)):
+        for mode in modes:
+            if not isinstance(mode, Mode):
+                raise ParameterTypeError(f"controller pair {pair.name!r}: {which}'s modes must "
+                                         f"be bilateral.modes.Mode, got {type(mode).__name__}")
+            if mode.name not in step.py_func.__code__.co_names:
+                raise ParameterError(f"controller pair {pair.name!r}: {which} reads no global "
+                                     f"{mode.name!r}; expected each declared mode to be read")
     if not callable(pair.build):
         raise ParameterTypeError(f"controller pair {pair.name!r}: build must be callable")
     own = {}
@@ -155,8 +187,9 @@ def controller_pair(name: str) -> ControllerPair:
 
 
 def check_built(pair: ControllerPair, built: BuiltControllers) -> BuiltControllers:
-    """``built`` if its arrays have the shapes the loop needs; a clear error naming the pair
-    otherwise (a builder's mistake, not the user's)."""
+    """``built``, its modes made canonical, if its arrays have the shapes the loop needs and
+    its modes are the pair's; a clear error naming the pair otherwise (a builder's mistake,
+    not the user's)."""
     for name, arr, shape in (("master_state0", built.master_state0, (N_MASTER_STATE,)),
                              ("slave_state0", built.slave_state0, (N_SLAVE_STATE,))):
         if np.shape(arr) != shape:
@@ -167,4 +200,9 @@ def check_built(pair: ControllerPair, built: BuiltControllers) -> BuiltControlle
         if np.ndim(arr) != 1 or not np.all(np.isfinite(arr)):
             raise ParameterError(f"controller pair {pair.name!r}: build returned {name} that "
                                  "is not a finite 1-D array")
-    return built
+    return with_fields(
+        built,
+        master_modes=check_modes(f"controller pair {pair.name!r} master", pair.master_modes,
+                                 built.master_modes),
+        slave_modes=check_modes(f"controller pair {pair.name!r} slave", pair.slave_modes,
+                                built.slave_modes))

@@ -34,21 +34,27 @@ from typing import Literal
 from ..specs import Matrix, Spec, VectorOrScalar, positive_finite, spd, vec3_or_scalar
 
 from ..errors import BilateralWarning, ParameterError
-from ..validation import as_array, as_choice
+from ..modes import UNSET, Mode, bind_modes, mode_values
+from ..validation import as_array
 from .common import IMPEDANCE_GROUPS, MODEL_GROUPS, impedance_values, model_values
-from .layout import N_SLAVE_STATE, SLAVE_IN_Q, SLAVE_STATE_LAYOUT, Layout, with_layouts
+from .layout import N_SLAVE_STATE, SLAVE_STATE_LAYOUT, Layout, with_layouts
 from .vectors import (
-    add3, arm_trig3, euler3, mv3, put3, regressor3, regressor_dot, slave_input_values, sub3, vec3,
+    add3, euler3, mv3, put3, regressor3, regressor_dot, slave_input_values, sub3, vec3,
     vec6, write_slave,
 )
 
 SWITCHINGS = ("sign", "saturation")
 
+SWITCHING_MODE = Mode("SWITCHING", "switching", SWITCHINGS,
+                      "the switching function: sign(S) as printed, or sat(S / phi)")
+"""The slave's switching function, a mode of :func:`sliding_mode_step_trig`."""
+
+SWITCHING = UNSET  # the step's mode (bilateral.modes): unset in the template, bound per scenario
+
 PARAMS = Layout("sliding-mode impedance parameters", (
     *IMPEDANCE_GROUPS,
     ("k_g", 3, "switching gains, the diagonal of K_g [m/s^2]"),
-    ("switching", 1, "index of the switching function in SWITCHINGS [-] (0 sign, 1 saturation)"),
-    ("phi", 1, "boundary-layer width [m/s]"),
+    ("phi", 1, "boundary-layer width [m/s] (read by the saturation only)"),
     *MODEL_GROUPS,
 ))
 """The slave's packed parameters (:attr:`SlidingModeImpedance.packed`)."""
@@ -60,7 +66,7 @@ STATE = SLAVE_STATE_LAYOUT.sub("own", "sliding-mode state (its own part)", (
 
 _P = PARAMS.offset
 _MD, _BD, _KD, _MDI = _P["M_d"], _P["B_d"], _P["K_d"], _P["M_d_inv"]
-_KG, _SW, _PHI = _P["k_g"], _P["switching"], _P["phi"]
+_KG, _PHI = _P["k_g"], _P["phi"]
 _THETA, _KIN = _P["theta"], _P["lengths"]
 N_PARAMS = PARAMS.size
 _INTEGRAL = STATE.offset["integral"]
@@ -85,6 +91,13 @@ class SlidingModeImpedance:
         The slave's nominal base parameters [kg m^2] (the controller's model).
     lengths : array-like, shape (3,)
         Link lengths [m].
+
+    Attributes
+    ----------
+    packed : ndarray
+        The parameters, laid out by :data:`PARAMS`.
+    modes : dict of str to int
+        The code of :data:`SWITCHING_MODE`.
     """
 
     M_d: object
@@ -96,6 +109,7 @@ class SlidingModeImpedance:
     switching: str = "sign"
     phi: float = 0.05
     packed: np.ndarray = field(init=False, repr=False, compare=False)
+    modes: dict = field(init=False, repr=False, compare=False)
 
     def __post_init__(self):
         values = impedance_values(self.M_d, self.B_d, self.K_d)
@@ -104,13 +118,18 @@ class SlidingModeImpedance:
               else as_array("k_g", self.k_g, (3,)))
         if np.any(kg <= 0):
             raise ParameterError(f"k_g: expected values > 0, got {kg.tolist()}")
-        switching = SWITCHINGS.index(as_choice("switching", self.switching, SWITCHINGS))
+        modes = {SWITCHING_MODE.name: SWITCHING_MODE.code(self.switching)}
         phi = float(as_array("phi", self.phi, ()))
         if phi <= 0:
             raise ParameterError(f"phi: expected a value > 0, got {phi}")
-        p = PARAMS.pack(**values, k_g=kg, switching=switching, phi=phi,
-                        **model_values(self.theta, self.lengths))
+        p = PARAMS.pack(**values, k_g=kg, phi=phi, **model_values(self.theta, self.lengths))
         object.__setattr__(self, "packed", p)
+        object.__setattr__(self, "modes", modes)
+
+    @property
+    def step(self):
+        """:func:`sliding_mode_step_trig` compiled for :attr:`modes`."""
+        return bind_modes(sliding_mode_step_trig, mode_values(self.modes))
 
     def initial_state(self) -> np.ndarray:
         """Controller state at ``t = 0``: the integral of eq. (7) starts at zero."""
@@ -120,7 +139,8 @@ class SlidingModeImpedance:
 @njit(cache=True, error_model="numpy")
 def _switch(s, switching, phi):
     """:func:`switch_function`, compiled so that it cannot raise (``phi > 0`` is validated at
-    build time): :func:`sliding_mode_step` then needs no reference counting of its arrays."""
+    build time): :func:`sliding_mode_step_trig` then needs no reference counting of its
+    arrays."""
     if switching == 0:
         if s > 0.0:
             return 1.0
@@ -150,21 +170,21 @@ def _sub_switching(a, kg, s, switching, phi):
 
 
 @njit(cache=True)
-def sliding_mode_step(t, state, inputs, p, dt, out):
-    """One control tick of the slave: writes ``f_s``, ``S`` into ``out``, updates ``state``
-    (:data:`STATE`: the integral of eq. (7)). Allocation-free."""
-    sliding_mode_step_trig(t, state, inputs, p, dt, out, arm_trig3(vec3(inputs, SLAVE_IN_Q)))
-
-
-@njit(cache=True)
 def sliding_mode_step_trig(t, state, inputs, p, dt, out, trig):
-    """:func:`sliding_mode_step` given ``trig = arm_trig(q_s)`` (the simulator has it from its
-    measurement); bit-identical."""
+    """One control tick of the slave: writes ``f_s``, ``S`` into ``out``, updates ``state``
+    (:data:`STATE`: the integral of eq. (7)), given ``trig = arm_trig(q_s)`` (the simulator has
+    it from its measurement). Allocation-free.
+
+    A template until its mode is bound (:attr:`SlidingModeImpedance.step`,
+    :func:`bilateral.modes.bind_modes`)."""
+    if SWITCHING == UNSET:
+        raise ValueError("sliding_mode_step_trig is a template: bind its mode "
+                         "(SlidingModeImpedance.step, bilateral.modes.bind_modes)")
     x, xd, _, qd, fe, xm, xdm, am = slave_input_values(inputs)
     e = sub3(x, xm)
     ed = sub3(xd, xdm)
     w = mv3(p, _MDI, add3(add3(mv3(p, _BD, ed), mv3(p, _KD, e)), fe))
-    sw_mode = int(p[_SW])
+    sw_mode = SWITCHING
     phi = p[_PHI]
     s = add3(ed, vec3(state, _INTEGRAL))
     u = _sub_switching(sub3(am, w), vec3(p, _KG), s, sw_mode, phi)

@@ -4,7 +4,8 @@
 pair's steps, a channel's kernels and an operator's and environment's force kernels bound in
 (see :mod:`bilateral._specialise`): the plant kernels that evaluate the forces at every RK4
 stage are specialised first, then the tick's integration, then the loop. :func:`compiled_batch`
-is the batch kernel calling that loop. Everything is built on first use and kept for the
+is the batch kernel calling that loop. A pair's steps are bound to the scenario's modes first
+(:mod:`bilateral.modes`), so each combination of modes is a specialisation too. Everything is built on first use and kept for the
 process; numba's disk cache keeps the machine code between processes, under names that
 identify the parts and, for a part defined outside the package, a hash of its source file
 (numba's cache checks only the file that defines a function).
@@ -22,6 +23,7 @@ from typing import NamedTuple
 from numba import njit
 
 from .._specialise import respecialise
+from ..modes import ModeValues, mode_tag
 from ..channels import CHANNELS
 from ..controllers import CONTROLLER_PAIRS
 from ..interaction import ENVIRONMENTS, OPERATORS
@@ -33,12 +35,15 @@ _CACHE: dict = {}
 
 
 class Parts(NamedTuple):
-    """The registry records one loop is compiled for."""
+    """The registry records one loop is compiled for, and the modes of the pair's steps
+    (``(master modes, slave modes)``, canonical :data:`~bilateral.modes.ModeValues`, as
+    :func:`~bilateral.controllers.registry.check_built` returns them)."""
 
     pair: object
     channel: object
     operator: object
     environment: object
+    modes: tuple[ModeValues, ModeValues] = ((), ())
 
     def kernels(self) -> tuple:
         """Every compiled function the parts contribute (their identity keys the loop)."""
@@ -48,11 +53,12 @@ class Parts(NamedTuple):
                     () if self.channel.decode is None else (self.channel.decode,))
 
 
-def parts_of(scenario) -> Parts:
-    """The registered parts a validated scenario names."""
+def parts_of(scenario, modes: tuple[ModeValues, ModeValues] = ((), ())) -> Parts:
+    """The registered parts a validated scenario names, with the pair's ``modes`` (those of
+    its built controllers, :attr:`~bilateral.controllers.registry.BuiltControllers.modes`)."""
     return Parts(CONTROLLER_PAIRS.get(scenario.controllers.kind),
                  CHANNELS.get(scenario.channel.kind), OPERATORS.get(scenario.operator.kind),
-                 ENVIRONMENTS.get(scenario.environment.kind))
+                 ENVIRONMENTS.get(scenario.environment.kind), modes)
 
 
 def _source_tag(*funcs) -> str:
@@ -83,10 +89,17 @@ def _tag(*records_and_funcs) -> str:
     return "__".join(names)
 
 
+def _modes_tag(parts: Parts) -> str:
+    """``__m_<master modes>__s_<slave modes>`` (:func:`~bilateral.modes.mode_tag`), empty
+    without modes."""
+    m, s = parts.modes
+    return f"__m_{mode_tag(m)}__s_{mode_tag(s)}" if m or s else ""
+
+
 def specialisation_name(parts: Parts) -> str:
     """Identifier of the loop compiled for ``parts``."""
     return (f"run_loop__{_tag(parts.pair, parts.channel, parts.operator, parts.environment)}"
-            f"{_source_tag(*parts.kernels())}")
+            f"{_modes_tag(parts)}{_source_tag(*parts.kernels())}")
 
 
 def _compile(template, name, options, **rebind):
@@ -116,8 +129,9 @@ def _plant_kernels(operator, environment) -> dict:
 def compiled_loop(parts: Parts):
     """:func:`~bilateral.loop.run.run_loop` compiled for ``parts``."""
     k = _plant_kernels(parts.operator, parts.environment)
+    master_step, slave_step = parts.pair.steps(parts.modes)
     return _compile(_run.run_loop, specialisation_name(parts), {},
-                    master_step=parts.pair.master_step, slave_step=parts.pair.slave_step,
+                    master_step=master_step, slave_step=slave_step,
                     channel_send=parts.channel.send, channel_receive=parts.channel.receive,
                     channel_decode=parts.channel.decoder,
                     operator_force=parts.operator.force,
@@ -139,6 +153,6 @@ def compiled_plant_rhs(operator, environment):
                     plant_rhs=k["rhs"], operator_drive=operator.drive)
 
 
-def loop_for(scenario):
-    """The compiled loop of a validated scenario's parts."""
-    return compiled_loop(parts_of(scenario))
+def loop_for(scenario, modes: tuple[ModeValues, ModeValues]):
+    """The compiled loop of a validated scenario's parts and its pair's ``modes``."""
+    return compiled_loop(parts_of(scenario, modes))

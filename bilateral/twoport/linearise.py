@@ -53,7 +53,7 @@ from ..controllers.layout import (
 from ..errors import ParameterError, SingularConfigurationError
 from ..interaction import ENVIRONMENTS, OPERATORS
 from ..robots.planar3r import SINGULARITY_TOL
-from .parts import check_linearisable, frozen_master_states, smooth_params
+from .parts import check_linearisable, frozen_master_states, smooth_modes, smooth_params
 
 _REL_STEP = 1e-6
 
@@ -157,6 +157,7 @@ def linearise_core(scenario, pose=None) -> CoreLinearisation:
     op = OPERATORS.get(sc.operator.kind)
     env = ENVIRONMENTS.get(sc.environment.kind)
     mp, sp, notes = smooth_params(sc, dt, run.master_params, run.slave_params)
+    master_step, slave_step = pair.steps(smooth_modes(sc, run.modes))
     kin_m, xh_m, th_m = tuple(run.kin_m), tuple(run.xhome_m), tuple(run.theta_m)
     kin_s, xh_s, th_s = tuple(run.kin_s), tuple(run.xhome_s), tuple(run.theta_s)
     zero3 = (0.0, 0.0, 0.0)
@@ -201,12 +202,12 @@ def linearise_core(scenario, pose=None) -> CoreLinearisation:
                                     (MASTER_IN, min_, "fh", fh), (MASTER_IN, min_, "xs", rsm[:3]),
                                     (MASTER_IN, min_, "fe", rsm[3:])):
             vec[lay.slice(name)] = val
-        pair.master_step(0.0, ms, min_, mp, dt, mout, tr_m)
+        master_step(0.0, ms, min_, mp, dt, mout, tr_m)
         am = mout[MASTER_OUT.slice("am")].copy()
         for name, val in (("x", xs), ("xd", xds), ("q", y[6:9]), ("qd", y[9:12]), ("fe", fe),
                           ("xm", rms[0:3]), ("xdm", rms[3:6]), ("am", rms[6:9])):
             sin_[SLAVE_IN.slice(name)] = val
-        pair.slave_step(0.0, ss, sin_, sp, dt, sout, tr_s)
+        slave_step(0.0, ss, sin_, sp, dt, sout, tr_s)
         tau_m = joint_torque(jac_m, tuple(mout[MASTER_OUT.slice("fm")]))
         tau_s = joint_torque(jac_s, tuple(sout[SLAVE_OUT.slice("fs")]))
         return np.concatenate([tau_m, tau_s, ms, ss, xs, fe, xm, xdm, am])

@@ -62,13 +62,24 @@ def smooth_params(scenario, dt: float, master_params, slave_params):
         if scenario.controllers.slave.switching == "sign":
             kg = smc.PARAMS.slice("k_g")
             phi = sp[smc.PARAMS.offset["phi"]]
-            sp[smc.PARAMS.offset["switching"]] = smc.SWITCHINGS.index("saturation")
             sp[kg] = phi / dt
             notes.append(f"sliding mode: sign(S) replaced by its discrete equivalent control "
                          f"(slope 1/dt = {1.0 / dt:g} 1/s)")
         else:
             notes.append("sliding mode: boundary layer, slope K_g / phi")
     return mp, sp, notes
+
+
+def smooth_modes(scenario, modes):
+    """The pair's ``modes`` (``(master, slave)``, as :func:`smooth_params` needs them): the
+    slave's ``sign`` switching becomes the saturation whose slope :func:`smooth_params` sets."""
+    if scenario.controllers.kind != "proposed":
+        return modes
+    from ..controllers import slave_sliding_mode as smc
+
+    slave = dict(modes[1])
+    slave[smc.SWITCHING_MODE.name] = smc.SWITCHING_MODE.code("saturation")
+    return modes[0], tuple(sorted(slave.items()))
 
 
 def frozen_master_states(scenario) -> tuple[int, ...]:

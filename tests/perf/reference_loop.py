@@ -5,7 +5,8 @@ Copied from ``bilateral/loop.py``, ``controllers/master_impedance.py``,
 straightforward array-based version: every tick allocates scratch arrays, every RK4 stage
 evaluates everything anew), renamed ``ref_*``, with the dispatch replaced by direct calls to
 the paper's controller pair. It uses the library's array kernels (``*_into``), which the
-optimisation left unchanged. The optimised loop must reproduce it bit for bit.
+optimisation left unchanged. The optimised loop must reproduce it bit for bit. Its parameter
+arrays are laid out as then, the modes packed as floats (:mod:`.legacy_params`).
 """
 
 from __future__ import annotations
@@ -16,13 +17,10 @@ import numpy as np
 from numba import njit
 
 from bilateral.controllers.layout import N_MASTER_IN, N_MASTER_OUT, N_SLAVE_IN, N_SLAVE_OUT
-from bilateral.controllers.master_impedance import (
+from .legacy_params import (  # today's layouts: the modes packed as floats
     _BD, _GI, _KD, _KDD, _KIN, _LAM, _LR, _MDI, _MODE, _PROJ, _TMAX, _TMIN)
-from bilateral.controllers.slave_sliding_mode import _BD as _S_BD
-from bilateral.controllers.slave_sliding_mode import _KD as _S_KD
-from bilateral.controllers.slave_sliding_mode import _KG, _PHI, _SW, _THETA
-from bilateral.controllers.slave_sliding_mode import _KIN as _S_KIN
-from bilateral.controllers.slave_sliding_mode import _MDI as _S_MDI
+from .legacy_params import _S_BD, _S_KD, _S_KIN, _S_MDI
+from .legacy_params import _KG, _PHI, _SW, _THETA
 from bilateral.interaction.models import (
     IDX_ALPHA_M, IDX_ALPHA_S, IDX_AMPLITUDE, IDX_BIAS, IDX_FREQUENCY, IDX_LAMBDA, IDX_PHASE)
 from bilateral.loop import (

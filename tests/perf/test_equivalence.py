@@ -20,10 +20,9 @@ from bilateral.controllers.registry import controller_pair
 from bilateral.controllers.layout import (
     N_MASTER_IN, N_MASTER_OUT, N_MASTER_STATE, N_SLAVE_IN, N_SLAVE_OUT, N_SLAVE_STATE)
 from bilateral.controllers.master_impedance import (
-    impedance_acceleration, impedance_acceleration_into, master_impedance_step,
-    master_impedance_step_trig)
-from bilateral.controllers.slave_sliding_mode import (
-    sliding_mode_step, sliding_mode_step_trig, switch_function)
+    impedance_acceleration, impedance_acceleration_into, master_impedance_step_trig)
+from bilateral.controllers.slave_sliding_mode import sliding_mode_step_trig, switch_function
+from bilateral.modes import bind_modes
 from bilateral.interaction import models
 from bilateral.interaction import ENVIRONMENTS, OPERATORS
 from bilateral.loop import compiled_plant_rhs
@@ -36,6 +35,7 @@ from bilateral.simulate import pack_scenario
 from bilateral.trace_layout import N_COLUMNS
 
 from .conftest import VARIANTS, variant
+from .legacy_params import legacy_master_params, legacy_slave_params
 from .reference_loop import (
     ref_environment_force_into, ref_impedance_acceleration_into, ref_master_impedance_step,
     ref_operator_force_into, ref_plant_rhs_into, ref_run_loop, ref_sliding_mode_step)
@@ -170,34 +170,28 @@ def test_controllers_match_reference(name):
     rng = np.random.default_rng(5)
     mstate[0:6] *= 1.0 + 0.5 * rng.uniform(-1, 1, 6)  # away from theta0: projection active
     mstate[6:12] = rng.normal(scale=0.1, size=6)
+    # the steps with the scenario's modes bound, by the function and through the pair's record
+    master, slave = (bind_modes(master_impedance_step_trig, run.modes[0]),
+                     bind_modes(sliding_mode_step_trig, run.modes[1]))
+    master_rec, slave_rec = controller_pair(run.pair).steps(run.modes)
+    mp_ref, sp_ref = legacy_master_params(run), legacy_slave_params(run)
     for mi, si in _controller_inputs(6, run):
         out_ref, out = np.empty(N_MASTER_OUT), np.empty(N_MASTER_OUT)
         st_ref, st = mstate.copy(), mstate.copy()
-        ref_master_impedance_step(0.0, st_ref, mi, run.master_params, 1e-3, out_ref)
-        master_impedance_step(0.0, st, mi, run.master_params, 1e-3, out)
+        ref_master_impedance_step(0.0, st_ref, mi, mp_ref, 1e-3, out_ref)
+        master(0.0, st, mi, run.master_params, 1e-3, out, k.arm_trig(*mi[6:9]))
         assert np.array_equal(out, out_ref) and np.array_equal(st, st_ref)
-        # the registered step (given the measurement's sines and cosines, as in the loop)
         st2, out2 = mstate.copy(), np.empty(N_MASTER_OUT)
-        master_impedance_step_trig(0.0, st2, mi, run.master_params, 1e-3, out2,
-                                   k.arm_trig(*mi[6:9]))
-        st3, out3 = mstate.copy(), np.empty(N_MASTER_OUT)
-        controller_pair(run.pair).master_step(0.0, st3, mi, run.master_params, 1e-3, out3,
-                                              k.arm_trig(*mi[6:9]))
+        master_rec(0.0, st2, mi, run.master_params, 1e-3, out2, k.arm_trig(*mi[6:9]))
         assert np.array_equal(out2, out) and np.array_equal(st2, st)
-        assert np.array_equal(out3, out) and np.array_equal(st3, st)
         out_ref, out = np.empty(N_SLAVE_OUT), np.empty(N_SLAVE_OUT)
         st_ref, st = sstate + 0.01, sstate + 0.01
-        ref_sliding_mode_step(0.0, st_ref, si, run.slave_params, 1e-3, out_ref)
-        sliding_mode_step(0.0, st, si, run.slave_params, 1e-3, out)
+        ref_sliding_mode_step(0.0, st_ref, si, sp_ref, 1e-3, out_ref)
+        slave(0.0, st, si, run.slave_params, 1e-3, out, k.arm_trig(*si[6:9]))
         assert np.array_equal(out, out_ref) and np.array_equal(st, st_ref)
         st2, out2 = sstate + 0.01, np.empty(N_SLAVE_OUT)
-        sliding_mode_step_trig(0.0, st2, si, run.slave_params, 1e-3, out2,
-                               k.arm_trig(*si[6:9]))
-        st3, out3 = sstate + 0.01, np.empty(N_SLAVE_OUT)
-        controller_pair(run.pair).slave_step(0.0, st3, si, run.slave_params, 1e-3, out3,
-                                             k.arm_trig(*si[6:9]))
-        assert np.array_equal(out2, out) and np.array_equal(out3, out)
-        assert np.array_equal(st2, st) and np.array_equal(st3, st)
+        slave_rec(0.0, st2, si, run.slave_params, 1e-3, out2, k.arm_trig(*si[6:9]))
+        assert np.array_equal(out2, out) and np.array_equal(st2, st)
     assert mstate.shape == (N_MASTER_STATE,) and sstate.shape == (N_SLAVE_STATE,)
 
 
@@ -243,7 +237,7 @@ def _reference_trace(scenario, ticks=None):
         n, r.dt, r.substeps, r.log_every, r.max_speed, SINGULARITY_TOL, r.y0,
         r.kin_m, r.theta_m, r.xhome_m, r.kin_s, r.theta_s, r.xhome_s,
         _packed_interaction(scenario),
-        0, r.master_params, r.master_state0.copy(), 0, r.slave_params,
+        0, legacy_master_params(r), r.master_state0.copy(), 0, legacy_slave_params(r),
         r.slave_state0.copy(), int(round(scenario.channel.delay / r.dt)), log)
     return log[:rows], status, t_fail, y_last
 

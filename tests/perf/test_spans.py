@@ -20,7 +20,8 @@ def _one_span(scenario):
     r = pack_scenario(scenario)
     log = np.full((r.n_rows, N_COLUMNS), np.nan)
     args = r.loop_args(log)
-    rows, status, t_fail, y = loop_for(scenario)(*args, (0, r.n_steps), work_buffers(args[5]))
+    rows, status, t_fail, y = loop_for(scenario, r.modes)(*args, (0, r.n_steps),
+                                                          work_buffers(args[5]))
     return log[:rows], status, y
 
 

@@ -130,10 +130,12 @@ def compiled_loop(parts: Parts):
     """:func:`~bilateral.loop.run.run_loop` compiled for ``parts``."""
     k = _plant_kernels(parts.operator, parts.environment)
     master_step, slave_step = parts.pair.steps(parts.modes)
-    return _compile(_run.run_loop, specialisation_name(parts), {},
-                    master_step=master_step, slave_step=slave_step,
-                    channel_send=parts.channel.send, channel_receive=parts.channel.receive,
-                    channel_decode=parts.channel.decoder,
+    name = specialisation_name(parts)
+    control = _compile(_run._control_tick, name.replace("run_loop__", "_control_tick__", 1),
+                       {"inline": "always"}, master_step=master_step, slave_step=slave_step,
+                       channel_send=parts.channel.send, channel_receive=parts.channel.receive,
+                       channel_decode=parts.channel.decoder)
+    return _compile(_run.run_loop, name, {}, _control_tick=control,
                     operator_force=parts.operator.force,
                     environment_force=parts.environment.force,
                     _alpha_at=k["alpha_at"], _integrate_tick=k["integrate"])

@@ -1,8 +1,8 @@
 """The closed loop's template: one function for every controller pair, compiled once per pair.
 
-:func:`run_loop` calls the global names ``master_step`` and ``slave_step``; they name stubs
-here, and :mod:`bilateral.loop.assembly` compiles a copy of the loop for each controller pair
-with those names bound to the pair's compiled steps (no dispatch, nothing compiled that the
+:func:`run_loop` calls :func:`_control_tick`, which calls the global names ``master_step`` and
+``slave_step``; they name stubs here, and :mod:`bilateral.loop.assembly` compiles a copy of
+both for each controller pair with those names bound to the pair's compiled steps (no dispatch, nothing compiled that the
 scenario does not use). :func:`run_batch` runs many loops of one pair over threads.
 
 Arguments are grouped as tuples (numba passes them unboxed):
@@ -31,7 +31,9 @@ from __future__ import annotations
 import numpy as np
 from numba import njit, prange
 
-from ..controllers.layout import N_MASTER_IN, N_MASTER_OUT, N_SLAVE_IN, N_SLAVE_OUT
+from ..controllers.layout import (
+    MASTER_OUT_AM, MASTER_OUT_FM, N_MASTER_IN, N_MASTER_OUT, N_SLAVE_IN, N_SLAVE_OUT, SLAVE_OUT_FS,
+)
 from .kernels import log_estimates, log_row, master_inputs_into, slave_inputs_into
 from .planar_plant import (
     arm_task, environment_force, joint_torque, mass_factor, master_qdd_factored,
@@ -113,6 +115,36 @@ def _integrate_tick(y, t, h, substeps, tau_m, tau_s, par, tr_m, L_m, jac_m, fh, 
     return y, t_alpha, alpha
 
 
+@njit(cache=True, inline="always")
+def _control_tick(k, t, dt, y, meas_m, meas_s, fh, fe, ctrl, chan, work):
+    """Both sites at tick ``k``: the slave's packet through the channel, the master's step,
+    its packet through the channel, the slave's step. ``meas_*`` are a side's measured
+    ``(trig, jac, x, xd)``; ``ctrl``, ``work`` as :func:`run_loop` has them, ``chan`` each
+    direction's ``(ip, fp)``. Writes the commands into ``work``'s output vectors and returns
+    the joint torques ``(tau_m, tau_s)`` they give, held over the tick."""
+    tr_m, jac_m, xm, xdm = meas_m
+    tr_s, jac_s, xs, xds = meas_s
+    mp, mstate, sp, sstate = ctrl
+    ip_ms, fp_ms, ip_sm, fp_sm = chan
+    min_, mout, sin_, sout, buf_sm, buf_ms, cs_sm, cs_ms = work
+    channel_send(k, buf_sm, cs_sm, (xs[0], xs[1], xs[2], fe[0], fe[1], fe[2]), ip_sm, fp_sm)
+    rd_sm = channel_receive(k, buf_sm, cs_sm, ip_sm, fp_sm)
+    rd_sm = channel_decode(k, buf_sm, rd_sm, cs_sm, ip_sm, fp_sm,
+                           (xm[0], xm[1], xm[2], xdm[0], xdm[1], xdm[2], fh[0], fh[1], fh[2]))
+    master_inputs_into(min_, xm, xdm, y, fh, buf_sm, rd_sm)
+    master_step(t, mstate, min_, mp, dt, mout, tr_m)
+    am, fm, fs = MASTER_OUT_AM, MASTER_OUT_FM, SLAVE_OUT_FS
+    channel_send(k, buf_ms, cs_ms, (xm[0], xm[1], xm[2], xdm[0], xdm[1], xdm[2],
+                                    mout[am], mout[am + 1], mout[am + 2]), ip_ms, fp_ms)
+    rd_ms = channel_receive(k, buf_ms, cs_ms, ip_ms, fp_ms)
+    rd_ms = channel_decode(k, buf_ms, rd_ms, cs_ms, ip_ms, fp_ms,
+                           (xs[0], xs[1], xs[2], xds[0], xds[1], xds[2], fe[0], fe[1], fe[2]))
+    slave_inputs_into(sin_, xs, xds, y, fe, buf_ms, rd_ms)
+    slave_step(t, sstate, sin_, sp, dt, sout, tr_s)
+    return (joint_torque(jac_m, (mout[fm], mout[fm + 1], mout[fm + 2])),
+            joint_torque(jac_s, (sout[fs], sout[fs + 1], sout[fs + 2])))
+
+
 @njit(cache=True)
 def work_buffers(chan):
     """The controllers' input and output vectors, and each direction's ring buffer and integer
@@ -140,13 +172,13 @@ def run_loop(grid, y0, plant, forces, ctrl, chan, log, span, work):
     (NaN if none) and the plant state at ``k_stop`` (the last good one after a failure).
     """
     n_steps, dt, substeps, log_every, max_speed, sing_tol = grid
-    mp, mstate, sp, sstate = ctrl
-    rows_ms, ncs_ms, ip_ms, fp_ms, rows_sm, ncs_sm, ip_sm, fp_sm = chan
+    mstate = ctrl[1]
+    chan_params = (chan[2], chan[3], chan[6], chan[7])   # (ip, fp) of each direction
     op, env = forces
     par = (tuple3(plant[0]), tuple6(plant[1]), tuple3(plant[2]), tuple3(plant[3]),
            tuple6(plant[4]), tuple3(plant[5]), op, env)
     kin_mt, theta_mt, xhome_mt, kin_st, theta_st, xhome_st = par[0:6]
-    min_, mout, sin_, sout, buf_sm, buf_ms, cs_sm, cs_ms = work
+    mout, sout = work[1], work[3]
     flat = log.reshape(log.size)   # one row is N_COLUMNS consecutive values
     ncol = log.shape[1]
     h = dt / substeps
@@ -169,28 +201,14 @@ def run_loop(grid, y0, plant, forces, ctrl, chan, log, span, work):
         fe = environment_force(t, xs, xds, env)
         L_m = mass_factor(theta_mt, tr_m)
         L_s = mass_factor(theta_st, tr_s)
-        # 2. slave -> master through the channel
-        channel_send(k, buf_sm, cs_sm, (xs[0], xs[1], xs[2], fe[0], fe[1], fe[2]), ip_sm,
-                     fp_sm)
-        rd_sm = channel_receive(k, buf_sm, cs_sm, ip_sm, fp_sm)
-        rd_sm = channel_decode(k, buf_sm, rd_sm, cs_sm, ip_sm, fp_sm,
-                               (xm[0], xm[1], xm[2], xdm[0], xdm[1], xdm[2], fh[0], fh[1], fh[2]))
-        # 3. the controllers; the master's estimates are logged before their update
-        master_inputs_into(min_, xm, xdm, y, fh, buf_sm, rd_sm)
+        # 2. the master's estimates are logged before their update; 3. the channel and the
+        # controllers, the commands held over the tick
         logging = log_every > 0 and k == next_log
         base = rows * ncol
         if logging:
             log_estimates(flat, base, mstate)
-        master_step(t, mstate, min_, mp, dt, mout, tr_m)
-        channel_send(k, buf_ms, cs_ms, (xm[0], xm[1], xm[2], xdm[0], xdm[1], xdm[2],
-                                        mout[3], mout[4], mout[5]), ip_ms, fp_ms)
-        rd_ms = channel_receive(k, buf_ms, cs_ms, ip_ms, fp_ms)
-        rd_ms = channel_decode(k, buf_ms, rd_ms, cs_ms, ip_ms, fp_ms,
-                               (xs[0], xs[1], xs[2], xds[0], xds[1], xds[2], fe[0], fe[1], fe[2]))
-        slave_inputs_into(sin_, xs, xds, y, fe, buf_ms, rd_ms)
-        slave_step(t, sstate, sin_, sp, dt, sout, tr_s)
-        tau_m = joint_torque(jac_m, (mout[0], mout[1], mout[2]))   # held over the tick
-        tau_s = joint_torque(jac_s, (sout[0], sout[1], sout[2]))
+        tau_m, tau_s = _control_tick(k, t, dt, y, (tr_m, jac_m, xm, xdm), (tr_s, jac_s, xs, xds),
+                                     fh, fe, ctrl, chan_params, work)
         # 4. log (state at t_k and the commands applied over the tick)
         if logging:
             log_row(flat, base, t, y, xm, xs, xdm, xds, fh, fe, mout, sout)

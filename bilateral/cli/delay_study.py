@@ -40,17 +40,19 @@ def _interrupted() -> int:
 
 def register(sub) -> None:
     p = sub.add_parser("delay-study", help="largest stable delay of each controller pair, with "
-                       "and without wave variables, under loss")
+                       "and without wave variables and TDPA, under loss")
     p.add_argument("scenario", nargs="?", default="paper-fig4",
                    help="built-in name or .toml file (default paper-fig4)")
     p.add_argument("--controllers", default=None, metavar="LIST",
                    help="comma-separated controller kinds (default: all)")
-    p.add_argument("--layers", default="none,wave", metavar="LIST",
-                   help="comma-separated layers: none (network channel), wave (default both)")
+    p.add_argument("--layers", default="none,wave,tdpa", metavar="LIST",
+                   help="comma-separated layers: none (network channel), wave, tdpa (time-domain "
+                        "passivity over the network channel) (default all three)")
     p.add_argument("--delays", default="0,0.01,0.02,0.05,0.1,0.2,0.5", metavar="LIST",
                    help="one-way delays of the grid [s] (default 0,0.01,0.02,0.05,0.1,0.2,0.5)")
     p.add_argument("--losses", default="0,0.05,0.2", metavar="LIST",
-                   help="packet loss probabilities of the 'none' layer (default 0,0.05,0.2)")
+                   help="packet loss probabilities of the 'none' and 'tdpa' layers (default "
+                        "0,0.05,0.2)")
     p.add_argument("--bisections", type=int, default=5, help="bisection steps (default 5)")
     p.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
                    help="override a scenario value, e.g. --set simulation.duration=10")
@@ -64,11 +66,8 @@ def register(sub) -> None:
 
 
 def run(args) -> int:
-    import csv
-    import io
-
     from ..compare.scenarios import parse_controllers
-    from ..delay_study import delay_study, plot_study, study_markdown
+    from ..delay_study import delay_study, plot_study, study_csv, study_markdown
     from ..errors import ParameterError, SimulationInterrupted
     from ..results import atomic_write_text, claim_out_dir
     from .main import EXIT_OK
@@ -119,14 +118,7 @@ def run(args) -> int:
         (out / name).unlink(missing_ok=True)
     md = study_markdown(rows)
     atomic_write_text(out / "delay_study.md", md)
-    buf = io.StringIO()
-    w = csv.writer(buf)
-    w.writerow(["controller", "layer", "loss", "delay_s", "stable", "rms_position_error_m",
-                "rms_force_error_N"])
-    for r in rows:
-        for d, s, e, f in zip(r.delays, r.stable, r.rms_position_error, r.rms_force_error):
-            w.writerow([r.controller, r.layer, r.loss, d, int(s), e, f])
-    atomic_write_text(out / "delay_study.csv", buf.getvalue())
+    atomic_write_text(out / "delay_study.csv", study_csv(rows))
     if not args.no_figures:
         import matplotlib.pyplot as plt
 

@@ -50,14 +50,18 @@ class Parts(NamedTuple):
         return (self.pair.master_step, self.pair.slave_step, self.channel.send,
                 self.channel.receive, self.operator.drive, self.operator.force,
                 self.environment.force) + (
-                    () if self.channel.decode is None else (self.channel.decode,))
+                    () if self.channel.decode is None else (self.channel.decode,)) + (
+                    () if self.channel.end_tick is None else (self.channel.end_tick,))
 
 
 def parts_of(scenario, modes: tuple[ModeValues, ModeValues] = ((), ())) -> Parts:
-    """The registered parts a validated scenario names, with the pair's ``modes`` (those of
-    its built controllers, :attr:`~bilateral.controllers.registry.BuiltControllers.modes`)."""
-    return Parts(CONTROLLER_PAIRS.get(scenario.controllers.kind),
-                 CHANNELS.get(scenario.channel.kind), OPERATORS.get(scenario.operator.kind),
+    """The registered parts a validated scenario names (its channel composed with its
+    ``[mapping]``), with the pair's ``modes`` (those of its built controllers,
+    :attr:`~bilateral.controllers.registry.BuiltControllers.modes`)."""
+    from ..mapping.channel import channel_of  # the channel, composed with [mapping]
+
+    return Parts(CONTROLLER_PAIRS.get(scenario.controllers.kind), channel_of(scenario),
+                 OPERATORS.get(scenario.operator.kind),
                  ENVIRONMENTS.get(scenario.environment.kind), modes)
 
 
@@ -136,6 +140,7 @@ def compiled_loop(parts: Parts):
                        channel_send=parts.channel.send, channel_receive=parts.channel.receive,
                        channel_decode=parts.channel.decoder)
     return _compile(_run.run_loop, name, {}, _control_tick=control,
+                    channel_end_tick=parts.channel.finisher,
                     operator_force=parts.operator.force,
                     environment_force=parts.environment.force,
                     _alpha_at=k["alpha_at"], _integrate_tick=k["integrate"])

@@ -20,8 +20,10 @@ Arguments are grouped as tuples (numba passes them unboxed):
     each direction of the channel (master -> slave, slave -> master): ring-buffer rows,
     integer-state entries and parameters (:mod:`bilateral.channels.registry`).
 
-The channel's kernels are the global names ``channel_send``, ``channel_receive`` and
-``channel_decode`` (the receiving side's decoding, a no-op for most channels), and the
+The channel's kernels are the global names ``channel_send``, ``channel_receive``,
+``channel_decode`` (the receiving side's decoding, a no-op for most channels) and
+``channel_end_tick`` (the sides' exchange and the channel's own trace columns, a no-op for most
+channels), and the
 operator's and environment's ``operator_drive``, ``operator_force``, ``environment_force`` (here
 and in :mod:`.planar_plant`), bound per part like the controllers' steps.
 """
@@ -42,6 +44,7 @@ from .planar_plant import (
 )
 from .status import STATUS_OK, check_measured
 from ..channels.registry import no_decode as channel_decode  # noqa: F401  (rebound per channel)
+from ..channels.registry import no_end_tick as channel_end_tick  # noqa: F401  (rebound per channel)
 
 
 # Stubs the assembly replaces (bilateral.loop.assembly): they raise when called, and are
@@ -209,6 +212,7 @@ def run_loop(grid, y0, plant, forces, ctrl, chan, log, span, work):
             log_estimates(flat, base, mstate)
         tau_m, tau_s = _control_tick(k, t, dt, y, (tr_m, jac_m, xm, xdm), (tr_s, jac_s, xs, xds),
                                      fh, fe, ctrl, chan_params, work)
+        channel_end_tick(k, work[4], chan[6], work[5], chan[2], flat, base, logging)
         # 4. log (state at t_k and the commands applied over the tick)
         if logging:
             log_row(flat, base, t, y, xm, xs, xdm, xds, fh, fe, mout, sout)

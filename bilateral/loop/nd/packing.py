@@ -11,6 +11,7 @@ from ...channels import CHANNELS, ChannelSetup, build_channel
 from ...controllers.nd import ND_PAIRS
 from ...controllers.nd.arm import NdArm, make_nd_arm
 from ...errors import ParameterError
+from ...mapping.channel import channel_of as mapped_channel_of, setup_of as mapping_setup
 from ...plants import build_arms
 from ...robots.chain_arms import ChainArms
 from ...trace_layout_nd import column_names_for
@@ -91,6 +92,16 @@ def pack_nd(scenario) -> NdRun:
             f"controllers.kind: {kind!r} has no version for chain arms yet; expected one of "
             f"{', '.join(ND_PAIRS.names())}")
     pair = ND_PAIRS.get(kind)
+    if CHANNELS.get(scenario.channel.kind).end_tick is not None:
+        raise ParameterError(
+            f"channel.kind: {scenario.channel.kind!r} exchanges state between the sides at the "
+            "end of each tick, which the loop of chain arms does not do yet; expected a "
+            "channel without it (ideal, delay, network) or planar3r arms")
+    if CHANNELS.get(scenario.channel.kind).decode is not None:
+        raise ParameterError(
+            f"channel.kind: {scenario.channel.kind!r} decodes what each side receives with that "
+            "side's own measurements, which the loop of chain arms does not do yet; expected "
+            "a channel without it (ideal, delay, network) or planar3r arms")
     dims = Dims(master.task_dim, master.dof, slave.dof, master.nominal.base.count,
                 slave.nominal.base.count)
     sim = scenario.simulation
@@ -100,8 +111,9 @@ def pack_nd(scenario) -> NdRun:
         log_every=int(sim.log_every), max_speed=float(sim.max_joint_speed),
         y0=np.concatenate([master.q0, master.qd0, slave.q0, slave.qd0]), master=master,
         slave=slave, dims=dims, force_parts=nd_force_parts(scenario, dims.d),
-        built=pair.build(scenario, master, slave), chan=build_channel(scenario.channel, sim),
-        pair=pair, channel=CHANNELS.get(scenario.channel.kind))
+        built=pair.build(scenario, master, slave),
+        chan=mapping_setup(scenario, build_channel(scenario.channel, sim), dims.d),
+        pair=pair, channel=mapped_channel_of(scenario))
 
 
 def loop_of(run: NdRun):

@@ -18,12 +18,8 @@ def compiled_world_tick(run):
     """:func:`~bilateral.world.tick.world_tick` compiled for a packed run
     (:class:`~bilateral.loop.nd.packing.NdRun`)."""
     pair, channel, dims, built = run.pair, run.channel, run.dims, run.built
-    d, nm, ns, bm, bs = dims
     tag = dims.tag
-    mc = {**_nd.constants(d, nm, bm, "master"), **built.master_constants}
-    sc = {**_nd.constants(d, ns, bs, "slave"), **built.slave_constants}
-    master = _nd._step(pair, "master", mc, f"d{d}_n{nm}_b{bm}")
-    slave = _nd._step(pair, "slave", sc, f"d{d}_n{ns}_b{bs}")
+    master, slave = _nd.pair_steps(pair, dims, built)
     op_rec, op_native, _ = run.force_parts["operator"]
     op = _nd._force_kernel("operator", op_rec, op_native)
     k = _nd.loop_constants(dims)
@@ -34,7 +30,7 @@ def compiled_world_tick(run):
     integrate = _nd._compile(_tick.integrate_master, f"integrate_master__{op_tag}__{tag}",
                              **k, master_deriv=deriv, _arm_qdd=arm_qdd)
     parts_tag = (f"{_ident(pair.name)}__{_ident(channel.name)}__{op_tag}__{tag}"
-                 f"{_source_tag(pair.master_step, pair.slave_step, channel.send, channel.receive)}")
+                 f"{_nd.modes_tag(built)}{_source_tag(pair.master_step, pair.slave_step, channel.send, channel.receive)}")
     exchange = _nd._compile(_nd_run.exchange, f"exchange__{parts_tag}", **k,
                             master_step=master, slave_step=slave, channel_send=channel.send,
                             channel_receive=channel.receive)

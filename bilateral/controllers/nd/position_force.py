@@ -20,7 +20,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..common import COMPENSATIONS
+from ..common import COMPENSATION_MODE
 from ..layout import Layout
 from .layout import constants, layouts
 from .linalg import lu_solve_t_into
@@ -47,7 +47,6 @@ def slave_params(d: int, b: int) -> Layout:
         ("kp", d * d, "position gain K_p, row-major [N/m]"),
         ("kd", d * d, "velocity gain K_d, row-major [N s/m]"),
         ("M_n_inv", d * d, "M_n^-1 [1/kg]"),
-        ("compensation", 1, "index in COMPENSATIONS"),
         ("theta", b, "the slave's nominal base parameters"),
     ))
 
@@ -66,14 +65,15 @@ def build_nd_position_force(scenario, master, slave) -> NdBuilt:
     sp = slave_params(d, bs).pack(
         kp=task_matrix(f"{key}.kp", spec.kp, d), kd=task_matrix(f"{key}.kd", spec.kd, d),
         M_n_inv=np.linalg.inv(task_matrix(f"{key}.M_n", spec.M_n, d)),
-        compensation=COMPENSATIONS.index(spec.compensation), theta=slave.nominal.theta)
+        theta=slave.nominal.theta)
     mstate = np.zeros(layouts(d, master.dof, bm, "master")["state"].size)
     mc = constants(d, master.dof, bm, "master")
     mstate[mc["ST_THETA"]:mc["ST_THETA"] + bm] = master.nominal.theta
     mstate[mc["ST_XR"]:mc["ST_XR"] + d] = master.true.task_position(master.q0)
     sstate = np.zeros(layouts(d, slave.dof, bs, "slave")["state"].size)
     return NdBuilt(mp, mstate, sp, sstate, layout_constants(master_params(d, bm), "P_"),
-                   layout_constants(slave_params(d, bs), "P_"))
+                   layout_constants(slave_params(d, bs), "P_"),
+                   slave_modes={COMPENSATION_MODE.name: COMPENSATION_MODE.code(spec.compensation)})
 
 
 # The steps read D, N, B and the IN_/OUT_/ST_/P_ offsets as globals, bound per set of
@@ -120,8 +120,7 @@ def nd_pf_slave_step(t, state, inputs, p, dt, out, meas):
             s += (p[P_KP + i * D + j] * (inputs[IN_XM + j] - inputs[IN_X + j])
                   + p[P_KD + i * D + j] * (inputs[IN_XDM + j] - inputs[IN_XD + j]))
         u[i] = s
-    _command(int(p[P_COMPENSATION]), inputs[IN_Q:IN_Q + N], inputs[IN_QD:IN_QD + N], u, p,
-             arm, f)
+    _command(inputs[IN_Q:IN_Q + N], inputs[IN_QD:IN_QD + N], u, p, arm, f)
     for i in range(D):
         out[OUT_FS + i] = f[i]
         out[OUT_S + i] = 0.0
@@ -132,4 +131,4 @@ ND_POSITION_FORCE = register_nd_pair(NdControllerPair(
                                    "arms of any task dimension",
     build=build_nd_position_force, master_step=nd_pf_master_step,
     slave_step=nd_pf_slave_step, docs="docs/chain-loop.md", module=__name__,
-    helpers={"_command": _command_into}))
+    helpers={"_command": _command_into}, slave_modes=(COMPENSATION_MODE,)))

@@ -15,7 +15,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..common import COMPENSATIONS
+from ...modes import UNSET
+from ..common import COMPENSATION_MODE
 from ..layout import Layout
 from .layout import constants, layouts
 from .model import task_model_wrench_into
@@ -30,7 +31,6 @@ def params(d: int, b: int) -> Layout:
         ("kd", d * d, "coupling damping K_d [N s/m]"),
         ("b", d, "the side's local damping, diagonal [N s/m]"),
         ("M_n_inv", d * d, "M_n^-1 [1/kg]"),
-        ("compensation", 1, "index in COMPENSATIONS"),
         ("theta", b, "the side's nominal base parameters"),
     ))
 
@@ -47,7 +47,7 @@ def build_nd_position_position(scenario, master, slave) -> NdBuilt:
         out.append(params(d, nb).pack(
             kp=task_matrix(f"{key}.kp", spec.kp, d), kd=task_matrix(f"{key}.kd", spec.kd, d),
             b=bvec, M_n_inv=np.linalg.inv(task_matrix(f"{key}.M_n", spec.M_n, d)),
-            compensation=COMPENSATIONS.index(spec.compensation), theta=arm.nominal.theta))
+            theta=arm.nominal.theta))
     bm, bs = master.nominal.base.count, slave.nominal.base.count
     mstate = np.zeros(layouts(d, master.dof, bm, "master")["state"].size)
     mc = constants(d, master.dof, bm, "master")
@@ -57,26 +57,33 @@ def build_nd_position_position(scenario, master, slave) -> NdBuilt:
     mstate[own:own + d] = slave.true.task_position(slave.q0)  # the received x_s at t = 0
     mstate[own + d:own + 2 * d] = slave.true.task_jacobian(slave.q0) @ slave.qd0
     sstate = np.zeros(layouts(d, slave.dof, bs, "slave")["state"].size)
+    code = {COMPENSATION_MODE.name: COMPENSATION_MODE.code(spec.compensation)}
     return NdBuilt(out[0], mstate, out[1], sstate, layout_constants(params(d, bm), "P_"),
-                   layout_constants(params(d, bs), "P_"))
+                   layout_constants(params(d, bs), "P_"), master_modes=code, slave_modes=code)
 
 
-def _command_into(mode, q, qd, u, p, arm, f):
-    """``f`` from ``u`` under the compensation ``mode`` (see the module doc)."""
+COMPENSATION = UNSET  # the steps' mode (bilateral.modes), bound per scenario with the dimensions
+
+
+def _command_into(q, qd, u, p, arm, f):
+    """``f`` from ``u`` under the compensation ``COMPENSATION`` (see the module doc)."""
+    if COMPENSATION == UNSET:
+        raise ValueError("the position-position steps are templates: bind their mode "
+                         "COMPENSATION (bilateral.loop.nd.assembly)")
     D = u.shape[0]
     a = arm.sc[5]
     for i in range(D):
         s = 0.0
-        if mode == 2:
+        if COMPENSATION == 2:
             for j in range(D):
                 s += p[P_M_N_INV + i * D + j] * u[j]
         a[i] = s
-    if mode == 0:
+    if COMPENSATION == 0:
         for i in range(D):
             f[i] = u[i]
         return
     task_model_wrench_into(q, qd, a, p[P_THETA:P_THETA + arm.Yb.shape[1]], arm, f)
-    if mode == 1:
+    if COMPENSATION == 1:
         for i in range(D):
             f[i] += u[i]
 
@@ -105,11 +112,10 @@ def nd_pp_master_step(t, state, inputs, p, dt, out, meas):
             s += (p[P_KP + i * D + j] * (inputs[IN_XS + j] - inputs[IN_X + j])
                   + p[P_KD + i * D + j] * (arm.sc[2, j] - inputs[IN_XD + j]))
         u[i] = s
-    mode = int(p[P_COMPENSATION])
-    _command(mode, inputs[IN_Q:IN_Q + N], inputs[IN_QD:IN_QD + N], u, p, arm, f)
+    _command(inputs[IN_Q:IN_Q + N], inputs[IN_QD:IN_QD + N], u, p, arm, f)
     for i in range(D):
         out[OUT_FM + i] = f[i]
-        out[OUT_AM + i] = arm.sc[5, i] if mode == 2 else 0.0
+        out[OUT_AM + i] = arm.sc[5, i] if COMPENSATION == 2 else 0.0
         state[ST_XR + i] = inputs[IN_X + i]
 
 
@@ -126,8 +132,7 @@ def nd_pp_slave_step(t, state, inputs, p, dt, out, meas):
             s += (p[P_KP + i * D + j] * (inputs[IN_XM + j] - inputs[IN_X + j])
                   + p[P_KD + i * D + j] * (inputs[IN_XDM + j] - inputs[IN_XD + j]))
         u[i] = s
-    _command(int(p[P_COMPENSATION]), inputs[IN_Q:IN_Q + N], inputs[IN_QD:IN_QD + N], u, p,
-             arm, f)
+    _command(inputs[IN_Q:IN_Q + N], inputs[IN_QD:IN_QD + N], u, p, arm, f)
     for i in range(D):
         out[OUT_FS + i] = f[i]
         out[OUT_S + i] = 0.0
@@ -138,4 +143,5 @@ ND_POSITION_POSITION = register_nd_pair(NdControllerPair(
                                       "dimension",
     build=build_nd_position_position, master_step=nd_pp_master_step,
     slave_step=nd_pp_slave_step, docs="docs/chain-loop.md", module=__name__,
-    helpers={"_command": _command_into}))
+    helpers={"_command": _command_into}, master_modes=(COMPENSATION_MODE,),
+    slave_modes=(COMPENSATION_MODE,)))

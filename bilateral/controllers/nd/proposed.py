@@ -23,10 +23,11 @@ from __future__ import annotations
 import numpy as np
 
 from ...errors import ParameterError
+from ...modes import UNSET
 from ...validation import as_array
 from ..layout import Layout
-from ..master_impedance import ADAPTATIONS
-from ..slave_sliding_mode import SWITCHINGS, _switch
+from ..master_impedance import ADAPTATION_MODE, PROJECTION_MODE
+from ..slave_sliding_mode import SWITCHING_MODE, _switch
 from .layout import constants, layouts
 from .model import regressor_t_into, task_model_wrench_into
 from .registry import NdBuilt, NdControllerPair, layout_constants, register_nd_pair
@@ -41,8 +42,6 @@ def master_params(d: int, b: int) -> Layout:
         ("B_d", d * d, "target damping B_d [N s/m]"),
         ("K_d", d * d, "target stiffness K_d [N/m]"),
         ("M_d_inv", d * d, "M_d^-1 [1/kg]"),
-        ("adaptation", 1, "index in ADAPTATIONS (0 off, 1 paper)"),
-        ("projection", 1, "1 to keep theta_hat in the box, 0 not to"),
         ("gamma_inv", b * b, "Gamma^-1, row-major"),
         ("lam", d * d, "lambda of r_m = xd_m + lambda x_m [1/s]"),
         ("theta_min", b, "lower bound of the projection box"),
@@ -58,7 +57,6 @@ def slave_params(d: int, b: int) -> Layout:
         ("K_d", d * d, "target stiffness K_ds [N/m]"),
         ("M_d_inv", d * d, "M_ds^-1 [1/kg]"),
         ("k_g", d, "switching gains, the diagonal of K_g [m/s^2]"),
-        ("switching", 1, "index in SWITCHINGS (0 sign, 1 saturation)"),
         ("phi", 1, "boundary-layer width [m/s]"),
         ("theta", b, "the slave's nominal base parameters"),
     ))
@@ -97,7 +95,6 @@ def build_nd_proposed(scenario, master, slave) -> NdBuilt:
     spread = 9.0 * np.abs(theta0)
     mp = master_params(d, bm).pack(
         **_impedance("controllers.master", ms, d),
-        adaptation=ADAPTATIONS.index(ms.adaptation), projection=float(bool(ms.projection)),
         gamma_inv=_gamma_inv(ms.gamma, bm),
         lam=task_matrix("interaction.lambda", scenario.interaction.lam, d),
         theta_min=theta0 - spread, theta_max=theta0 + spread)
@@ -108,23 +105,32 @@ def build_nd_proposed(scenario, master, slave) -> NdBuilt:
     sp = slave_params(d, bs).pack(
         **_impedance("controllers.slave", ss, d),
         k_g=task_vector("controllers.slave.k_g", ss.k_g, d),
-        switching=SWITCHINGS.index(ss.switching), phi=float(ss.phi),
+        phi=float(ss.phi),
         theta=as_array("theta", slave.nominal.theta, (bs,)))
     sstate = np.zeros(layouts(d, slave.dof, bs, "slave")["state"].size)
     return NdBuilt(mp, mstate, sp, sstate, layout_constants(master_params(d, bm), "P_"),
-                   layout_constants(slave_params(d, bs), "P_"))
+                   layout_constants(slave_params(d, bs), "P_"),
+                   master_modes={ADAPTATION_MODE.name: ADAPTATION_MODE.code(ms.adaptation),
+                                 PROJECTION_MODE.name: int(bool(ms.projection))},
+                   slave_modes={SWITCHING_MODE.name: SWITCHING_MODE.code(ss.switching)})
 
 
 # The steps read D, N, B and the IN_/OUT_/ST_/P_ offsets as globals, bound per set of
 # dimensions by bilateral.loop.nd.assembly (these module-level values are the d = n = 3
-# instance, for reading only).
+# instance, for reading only), and their modes ADAPTATION, PROJECTION (master) and SWITCHING
+# (slave), bound per scenario (bilateral.modes; UNSET here: the template refuses to run).
+ADAPTATION = PROJECTION = SWITCHING = UNSET
 globals().update(constants(3, 3, 6, "master"))
 globals().update(layout_constants(master_params(3, 6), "P_"))
 
 
 def nd_master_impedance_step(t, state, inputs, p, dt, out, meas):
     """One tick of the master on a chain arm: ``f_m``, ``a_m`` into ``out``; ``theta_hat``
-    (printed law) and ``x_r = x_m`` into ``state``. Allocation-free."""
+    (printed law, if ``ADAPTATION`` is not off) and ``x_r = x_m`` into ``state``.
+    Allocation-free."""
+    if ADAPTATION == UNSET or PROJECTION == UNSET:
+        raise ValueError("nd_master_impedance_step is a template: bind its modes "
+                         "(bilateral.loop.nd.assembly)")
     arm = meas
     e = arm.sc[0]
     for i in range(D):
@@ -146,7 +152,7 @@ def nd_master_impedance_step(t, state, inputs, p, dt, out, meas):
     for i in range(D):
         out[OUT_FM + i] = f[i] - inputs[IN_FH + i]
         state[ST_XR + i] = inputs[IN_X + i]
-    if int(p[P_ADAPTATION]) != 0:
+    if ADAPTATION != 0:
         r = arm.sc[2]
         for i in range(D):
             s = inputs[IN_XD + i]
@@ -155,13 +161,12 @@ def nd_master_impedance_step(t, state, inputs, p, dt, out, meas):
             r[i] = s
         g = arm.gb
         regressor_t_into(arm, r, g)
-        proj = p[P_PROJECTION] != 0.0
         for k in range(B):
             s = 0.0
             for j in range(B):
                 s += p[P_GAMMA_INV + k * B + j] * g[j]
             th = theta[k] - dt * s
-            if proj:
+            if PROJECTION != 0:
                 lo, hi = p[P_THETA_MIN + k], p[P_THETA_MAX + k]
                 th = lo if th < lo else (hi if th > hi else th)
             theta[k] = th
@@ -173,7 +178,11 @@ globals().update(layout_constants(slave_params(3, 6), "P_"))
 
 def nd_sliding_mode_step(t, state, inputs, p, dt, out, meas):
     """One tick of the slave on a chain arm: ``f_s``, ``S`` into ``out``; the integral of
-    eq. (7) (the state's ``own`` group) into ``state``. Allocation-free."""
+    eq. (7) (the state's ``own`` group) into ``state``, switching by ``SWITCHING``.
+    Allocation-free."""
+    if SWITCHING == UNSET:
+        raise ValueError("nd_sliding_mode_step is a template: bind its mode "
+                         "(bilateral.loop.nd.assembly)")
     arm = meas
     e, ed, w, u = arm.sc[0], arm.sc[1], arm.sc[2], arm.sc[3]
     for i in range(D):
@@ -184,7 +193,6 @@ def nd_sliding_mode_step(t, state, inputs, p, dt, out, meas):
         for j in range(D):
             s += p[P_B_D + i * D + j] * ed[j] + p[P_K_D + i * D + j] * e[j]
         u[i] = s
-    sw_mode = int(p[P_SWITCHING])
     phi = p[P_PHI]
     for i in range(D):
         s = 0.0
@@ -194,7 +202,7 @@ def nd_sliding_mode_step(t, state, inputs, p, dt, out, meas):
     for i in range(D):
         S = ed[i] + state[ST_OWN + i]
         out[OUT_S + i] = S
-        u[i] = inputs[IN_AM + i] - w[i] - p[P_K_G + i] * _switch(S, sw_mode, phi)
+        u[i] = inputs[IN_AM + i] - w[i] - p[P_K_G + i] * _switch(S, SWITCHING, phi)
     q = inputs[IN_Q:IN_Q + N]
     qd = inputs[IN_QD:IN_QD + N]
     f = arm.sc[4]
@@ -207,4 +215,5 @@ def nd_sliding_mode_step(t, state, inputs, p, dt, out, meas):
 ND_PROPOSED = register_nd_pair(NdControllerPair(
     name="proposed", summary="the paper's pair on chain arms of any task dimension",
     build=build_nd_proposed, master_step=nd_master_impedance_step,
-    slave_step=nd_sliding_mode_step, docs="docs/chain-loop.md", module=__name__))
+    slave_step=nd_sliding_mode_step, docs="docs/chain-loop.md", module=__name__,
+    master_modes=(ADAPTATION_MODE, PROJECTION_MODE), slave_modes=(SWITCHING_MODE,)))

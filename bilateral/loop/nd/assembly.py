@@ -4,8 +4,10 @@
 it calls with the parts' kernels and the dimensions bound as globals (see
 :mod:`bilateral._specialise`): the task dimension, the joint counts, the number of base
 parameters and every layout offset are compile-time constants of that specialisation, so no
-loop pays for another's sizes and a tick allocates nothing. Each specialisation is cached on
-disk (numba) under a name that spells its parts and dimensions, and kept for the process.
+loop pays for another's sizes and a tick allocates nothing. The pair's modes
+(:mod:`bilateral.modes`, ``NdBuilt.master_modes``) are bound the same way, so each combination
+of modes is a specialisation too. Each specialisation is cached on disk (numba) under a name
+that spells its parts, modes and dimensions, and kept for the process.
 """
 
 from __future__ import annotations
@@ -17,6 +19,7 @@ from numba import njit
 
 from ..._specialise import respecialise
 from ...controllers.nd.layout import constants
+from ...modes import mode_tag
 from ...trace_layout_nd import column_offsets
 from ...channels.registry import no_decode
 from ...mapping.channel import is_mapped
@@ -107,6 +110,26 @@ def _step(pair, which: str, consts: dict, tag: str):
                     **consts, **helpers)
 
 
+def modes_tag(built) -> str:
+    """``__m_<master modes>__s_<slave modes>`` of a pair's built modes
+    (:func:`~bilateral.modes.mode_tag`), empty without modes."""
+    m, s = built.master_modes, built.slave_modes
+    return f"__m_{mode_tag(m)}__s_{mode_tag(s)}" if m or s else ""
+
+
+def pair_steps(pair, dims: Dims, built) -> tuple:
+    """``(master_step, slave_step)`` of ``pair`` compiled for ``dims`` with the layout
+    offsets, the built parameter offsets and the built modes bound."""
+    d, nm, ns, bm, bs = dims
+    out = []
+    for which, n, b, own, modes in (("master", nm, bm, built.master_constants,
+                                     built.master_modes),
+                                    ("slave", ns, bs, built.slave_constants, built.slave_modes)):
+        tag = f"d{d}_n{n}_b{b}" + (f"_{mode_tag(modes)}" if modes else "")
+        out.append(_step(pair, which, {**constants(d, n, b, which), **own, **dict(modes)}, tag))
+    return tuple(out)
+
+
 def _force_kernel(kind: str, record, native):
     if native is not None:
         return native
@@ -141,13 +164,10 @@ def compiled_nd_loop(pair, channel, force_parts, dims: Dims, built):
     """:func:`~bilateral.loop.nd.run.run_nd_loop` compiled for a pair
     (:class:`~bilateral.controllers.nd.NdControllerPair`), a channel record, the operator and
     environment of :func:`~bilateral.loop.nd.forces.nd_force_parts`, the dimensions and the
-    pair's built parameter offsets (``built``: :class:`~bilateral.controllers.nd.NdBuilt`)."""
-    d, nm, ns, bm, bs = dims
+    pair's built parameter offsets and modes (``built``:
+    :class:`~bilateral.controllers.nd.NdBuilt`)."""
     tag = dims.tag
-    mc = {**constants(d, nm, bm, "master"), **built.master_constants}
-    sc = {**constants(d, ns, bs, "slave"), **built.slave_constants}
-    master = _step(pair, "master", mc, f"d{d}_n{nm}_b{bm}")
-    slave = _step(pair, "slave", sc, f"d{d}_n{ns}_b{bs}")
+    master, slave = pair_steps(pair, dims, built)
     (op_rec, op_native, _), (env_rec, env_native, _) = (force_parts["operator"],
                                                         force_parts["environment"])
     op = _force_kernel("operator", op_rec, op_native)
@@ -163,7 +183,7 @@ def compiled_nd_loop(pair, channel, force_parts, dims: Dims, built):
     integrate = _compile(_run.integrate_tick, f"integrate_tick__{forces_tag}__{tag}",
                          plant_deriv=deriv, measured_deriv=measured)
     parts_tag = (f"{_ident(pair.name)}__{_ident(channel.name)}__{forces_tag}__{tag}"
-                 f"{_source_tag(pair.master_step, pair.slave_step, channel.send, channel.receive)}")
+                 f"{modes_tag(built)}{_source_tag(pair.master_step, pair.slave_step, channel.send, channel.receive)}")
     exchange = _compile(_run.exchange, f"exchange__{parts_tag}", **k,
                         master_step=master, slave_step=slave, channel_send=channel.send,
                         channel_receive=channel.receive,

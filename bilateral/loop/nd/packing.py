@@ -9,6 +9,7 @@ from numba.core.errors import NumbaError
 
 from ...channels import CHANNELS, ChannelSetup, build_channel
 from ...controllers.nd import ND_PAIRS
+from ...controllers.nd.registry import check_nd_built
 from ...controllers.nd.arm import NdArm, make_nd_arm
 from ...errors import ParameterError
 from ...mapping.channel import channel_of as mapped_channel_of, setup_of as mapping_setup
@@ -111,7 +112,7 @@ def pack_nd(scenario) -> NdRun:
         log_every=int(sim.log_every), max_speed=float(sim.max_joint_speed),
         y0=np.concatenate([master.q0, master.qd0, slave.q0, slave.qd0]), master=master,
         slave=slave, dims=dims, force_parts=nd_force_parts(scenario, dims.d),
-        built=pair.build(scenario, master, slave),
+        built=check_nd_built(pair, pair.build(scenario, master, slave)),
         chan=mapping_setup(scenario, build_channel(scenario.channel, sim), dims.d),
         pair=pair, channel=mapped_channel_of(scenario))
 

@@ -148,6 +148,16 @@ def _control_tick(k, t, dt, y, meas_m, meas_s, fh, fe, ctrl, chan, work):
             joint_torque(jac_s, (sout[fs], sout[fs + 1], sout[fs + 2])))
 
 
+@njit(cache=True, inline="always")
+def _measure(y, par):
+    """Both arms' kinematics at the plant state ``y``: the master's ``(trig, jac, x, xd)``
+    (:func:`~.planar_plant.arm_task`), then the slave's, as one 8-tuple (``par`` as
+    :func:`run_loop` has it)."""
+    tr_m, jac_m, xm, xdm = arm_task(y[0], y[1], y[2], y[3], y[4], y[5], par[0], par[2])
+    tr_s, jac_s, xs, xds = arm_task(y[6], y[7], y[8], y[9], y[10], y[11], par[3], par[5])
+    return tr_m, jac_m, xm, xdm, tr_s, jac_s, xs, xds
+
+
 @njit(cache=True)
 def work_buffers(chan):
     """The controllers' input and output vectors, and each direction's ring buffer and integer
@@ -170,9 +180,9 @@ def run_loop(grid, y0, plant, forces, ctrl, chan, log, span, work):
     one call over all of them. ``log`` (C-contiguous) has at least ``n_steps // log_every +
     1`` rows (every logged tick from 0 to ``n_steps`` inclusive: the state at the end of the
     run is the last row when ``n_steps`` is a multiple of ``log_every``); rows that are not
-    reached are left untouched. Returns ``(rows, status,
-    t_fail, y)``: rows written since tick 0, a ``STATUS_*`` code, the time of the failure [s]
-    (NaN if none) and the plant state at ``k_stop`` (the last good one after a failure).
+    reached are left untouched. Returns ``(rows, status, t_fail, y)``: rows written since
+    tick 0, a ``STATUS_*`` code, the time of the failure [s] (NaN if none) and the plant state
+    at ``k_stop`` (the last good one after a failure).
     """
     n_steps, dt, substeps, log_every, max_speed, sing_tol = grid
     mstate = ctrl[1]
@@ -180,8 +190,7 @@ def run_loop(grid, y0, plant, forces, ctrl, chan, log, span, work):
     op, env = forces
     par = (tuple3(plant[0]), tuple6(plant[1]), tuple3(plant[2]), tuple3(plant[3]),
            tuple6(plant[4]), tuple3(plant[5]), op, env)
-    kin_mt, theta_mt, xhome_mt, kin_st, theta_st, xhome_st = par[0:6]
-    mout, sout = work[1], work[3]
+    theta_mt, theta_st = par[1], par[4]
     flat = log.reshape(log.size)   # one row is N_COLUMNS consecutive values
     ncol = log.shape[1]
     h = dt / substeps
@@ -191,8 +200,7 @@ def run_loop(grid, y0, plant, forces, ctrl, chan, log, span, work):
     t_alpha, alpha = np.nan, (0.0, 0.0, 0.0)   # the operator's drive, last evaluated at t_alpha
     # kinematics of the state at t_k (later computed right after each step, where the
     # divergence check reuses sin q2)
-    tr_m, jac_m, xm, xdm = arm_task(y[0], y[1], y[2], y[3], y[4], y[5], kin_mt, xhome_mt)
-    tr_s, jac_s, xs, xds = arm_task(y[6], y[7], y[8], y[9], y[10], y[11], kin_st, xhome_st)
+    tr_m, jac_m, xm, xdm, tr_s, jac_s, xs, xds = _measure(y, par)
     # the last span also measures and logs tick n_steps, the state at the end of the run (the
     # commands of its row are those the controllers would apply next), without integrating
     for k in range(span[0], span[1] + (1 if span[1] == n_steps else 0)):
@@ -215,7 +223,7 @@ def run_loop(grid, y0, plant, forces, ctrl, chan, log, span, work):
         channel_end_tick(k, work[4], chan[6], work[5], chan[2], flat, base, logging)
         # 4. log (state at t_k and the commands applied over the tick)
         if logging:
-            log_row(flat, base, t, y, xm, xs, xdm, xds, fh, fe, mout, sout)
+            log_row(flat, base, t, y, xm, xs, xdm, xds, fh, fe, work[1], work[3])
             rows += 1
             next_log += log_every
         if k == n_steps:
@@ -225,9 +233,7 @@ def run_loop(grid, y0, plant, forces, ctrl, chan, log, span, work):
         y_prev = y
         y, t_alpha, alpha = _integrate_tick(y, t, h, substeps, tau_m, tau_s, par, tr_m, L_m,
                                             jac_m, fh, tr_s, L_s, jac_s, fe, t_alpha, alpha)
-        tr_m, jac_m, xm, xdm = arm_task(y[0], y[1], y[2], y[3], y[4], y[5], kin_mt, xhome_mt)
-        tr_s, jac_s, xs, xds = arm_task(y[6], y[7], y[8], y[9], y[10], y[11], kin_st,
-                                        xhome_st)
+        tr_m, jac_m, xm, xdm, tr_s, jac_s, xs, xds = _measure(y, par)
         status = check_measured(y, tr_m[6], tr_s[6], max_speed, sing_tol)
         if status != STATUS_OK:
             return rows, status, (k + 1) * dt, np.array(y_prev)

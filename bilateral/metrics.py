@@ -10,6 +10,7 @@ import platform
 import numpy as np
 
 from .metrics_result import Metrics
+from .task_axes import position_axes
 from .trace import Trace
 
 
@@ -82,7 +83,8 @@ def compute_metrics(trace: Trace) -> Metrics:
     e = trace["xs"] - trace["xm"]
     ev = trace["vs"] - trace["vm"]
     ef = trace["fh"] - trace["fe"]
-    norm_xy = np.linalg.norm(e[:, :2], axis=1)
+    # over the task's position axes: x, y on the paper's arm, all three (or one) on a chain
+    norm_xy = np.linalg.norm(e[:, position_axes(trace.scenario)], axis=1)
     out = {
         "status": trace.status,
         "cause": trace.cause,

@@ -13,6 +13,7 @@ from collections.abc import Mapping
 import numpy as np
 
 from .errors import ParameterTypeError
+from .task_axes import position_axes
 from .trace import Trace
 
 AXIS_LABELS = (r"$x$ [m]", r"$y$ [m]", r"$\phi$ [rad]")
@@ -337,7 +338,8 @@ def plot_error_norms(traces, title: str = "Tracking error norm"):
     fig, axes = _figure(1, f"{title}\n{common}" if common else title)
     ax = axes[0]
     for label, trace in labelled.items():
-        e = trace["xs"][:, :2] - trace["xm"][:, :2]
+        pos = position_axes(trace.scenario)  # x, y on the paper's arm
+        e = trace["xs"][:, pos] - trace["xm"][:, pos]
         text = label if common is not None else f"{label}: {setup_summary(trace.scenario, 70)}"
         ax.plot(trace.t, np.linalg.norm(e, axis=1), label=text, lw=1.0)
     ax.set_ylabel(r"$\|e_s\|$ [m]")

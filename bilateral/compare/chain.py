@@ -2,8 +2,9 @@
 
 A chain arm's task (``docs/chain-loop.md``) is ``"position"`` (three positions [m]),
 ``"planar"`` (``x, y`` [m] and the angle ``psi`` [rad], the paper's layout) or ``"pose"``
-(three positions [m], then three orientation coordinates [rad]). :func:`task_axes` says which
-axes of a scenario's task are positions and which orientations; :func:`chain_comparison_metrics`
+(three positions [m], then three orientation coordinates [rad]) or ``"x"`` (one position).
+:func:`task_axes` (:mod:`bilateral.task_axes`) says which axes of a scenario's task are
+positions and which orientations; :func:`chain_comparison_metrics`
 measures the :data:`~.measure.METRICS` over those axes, as the planar metrics do over ``x, y``
 and ``phi``.
 """
@@ -15,19 +16,7 @@ import numpy as np
 from ..controllers.nd import ND_PAIRS
 from ..errors import ScenarioError
 from ..metrics import compute_metrics
-from ..robots.registry import is_closed_form
-
-_AXES = {"position": ((0, 1, 2), ()), "planar": ((0, 1), (2,)),
-         "pose": ((0, 1, 2), (3, 4, 5))}
-
-
-def task_axes(scenario) -> tuple[tuple[int, ...], tuple[int, ...]]:
-    """``(positions, orientations)``: the indices of the task axes of ``scenario`` (the
-    master's task) that are positions [m] and orientations [rad]. The paper's planar arm (and
-    a scenario of ``None``) is ``((0, 1), (2,))``."""
-    if scenario is None or is_closed_form(scenario):
-        return _AXES["planar"]
-    return _AXES[scenario.master.arms().nominal.task]
+from ..task_axes import task_axes
 
 
 def chain_kinds(kinds, *, given: bool) -> tuple[str, ...]:

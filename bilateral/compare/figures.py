@@ -67,8 +67,9 @@ def plot_fig5(traces: dict, title: str = ""):
         e = tr["xs"] - tr["xm"]
         e6 = slave_target_response(tr)
         ls = _STYLES[i % len(_STYLES)]
-        axes[0].plot(tr.t, np.linalg.norm(e[:, :2], axis=1), lw=1.0, ls=ls, label=label)
-        axes[1].semilogy(tr.t, np.linalg.norm(e[:, :2] - e6[:, :2], axis=1) + 1e-12, lw=0.8,
+        pos = list(task_axes(tr.scenario)[0])  # x, y on the paper's arm
+        axes[0].plot(tr.t, np.linalg.norm(e[:, pos], axis=1), lw=1.0, ls=ls, label=label)
+        axes[1].semilogy(tr.t, np.linalg.norm(e[:, pos] - e6[:, pos], axis=1) + 1e-12, lw=0.8,
                          ls=ls, label=label)
     axes[0].set_ylabel(r"$\|e_s\|$ [m]")
     axes[1].set_ylabel(r"$\|e_s - e_6\|$ [m]")

@@ -21,6 +21,7 @@ from ..results import (
     remove_file,
     save_figure,
 )
+from ..task_axes import task_axes
 from .figures import plot_overlay
 from .measure import METRICS
 from .run import iter_runs
@@ -92,7 +93,7 @@ def _header(name, kinds, levels, unused, replaced) -> str:
 
 
 def _interrupted(out: Path, header, rows, traces, pictures, kinds, levels,
-                 partial) -> SimulationInterrupted:
+                 partial, axes) -> SimulationInterrupted:
     """Write the tables of the runs that finished (no ``comparison.json``) and the exception
     that says what was kept."""
     count = len(kinds) * len(levels)
@@ -101,7 +102,7 @@ def _interrupted(out: Path, header, rows, traces, pictures, kinds, levels,
         atomic_write_text(out / "comparison.csv", comparison_csv(rows))
         atomic_write_text(out / "comparison.md", header + f"Interrupted: {len(rows)} of "
                           f"{count} runs finished; these are their rows.\n\n"
-                          + comparison_markdown(rows))
+                          + comparison_markdown(rows, axes))
         kept = ["comparison.csv", "comparison.md", "scenarios/"]
     if pictures:
         done = sorted({u for (_, u) in traces if all((j, u) in traces for j in kinds)})
@@ -203,9 +204,10 @@ def compare(source, controllers=None, uncertainties=DEFAULT_UNCERTAINTIES, out=N
                 pictures += _level_figures(out, name, u, {j: traces[(j, u)] for j in kinds})
     except KeyboardInterrupt as exc:  # SimulationInterrupted, or Ctrl-C between two runs
         raise _interrupted(out, header, rows, traces, pictures, kinds, levels,
-                           getattr(exc, "trace", None)) from None
+                           getattr(exc, "trace", None),
+                           task_axes(next(iter(scenarios.values())))) from None
     files = tomls + pictures
-    markdown = comparison_markdown(rows)
+    markdown = comparison_markdown(rows, task_axes(next(iter(scenarios.values()))))
     atomic_write_text(out / "comparison.csv", comparison_csv(rows))
     atomic_write_text(out / "comparison.md", header + markdown)
     files += ["comparison.csv", "comparison.md"]

@@ -59,10 +59,21 @@ def verdicts(rows, a: str = "proposed", b: str = "model-based") -> list[dict]:
     return out
 
 
-def comparison_markdown(rows) -> str:
-    """The markdown table of ``rows`` (one line per controller and level) and the verdicts."""
-    head = ["controller", "u", "status", "RMS ‖e_s‖ xy [m]", "peak ‖e_s‖ xy [m]",
-            "RMS e_φ [rad]", "RMS ‖f_h − f_e‖ xy [N]", "RMS ‖f_m‖", "RMS ‖f_s‖",
+_POSITION_NAMES = {(0, 1): "xy", (0, 1, 2): "xyz", (0,): "x"}
+_ORIENTATION_HEADS = {(2,): "RMS e_φ [rad]", (3, 4, 5): "RMS ‖e_o‖ [rad]", (): "RMS e_o [rad]"}
+
+
+def comparison_markdown(rows, axes=((0, 1), (2,))) -> str:
+    """The markdown table of ``rows`` (one line per controller and level) and the verdicts.
+
+    ``axes`` is the task's ``(positions, orientations)`` (:func:`bilateral.task_axes.task_axes`
+    of the compared scenario; the paper's arm by default): the columns say over which axes
+    each norm is taken (``xy`` on the paper's arm, ``xyz`` on a 6-D pose or position task,
+    ``x`` on the 1-DOF axis)."""
+    where = _POSITION_NAMES.get(tuple(axes[0]), "position axes")
+    head = ["controller", "u", "status", f"RMS ‖e_s‖ {where} [m]", f"peak ‖e_s‖ {where} [m]",
+            _ORIENTATION_HEADS.get(tuple(axes[1]), "RMS ‖e_o‖ [rad]"),
+            f"RMS ‖f_h − f_e‖ {where} [N]", "RMS ‖f_m‖", "RMS ‖f_s‖",
             "chattering f_s [N/s]", "RMS ‖e_s − e_6‖ [m]"]
     lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for r in rows:

@@ -29,6 +29,7 @@ from dataclasses import dataclass, fields
 import numpy as np
 
 from ..errors import ParameterError
+from ..task_axes import task_axes
 
 __all__ = ["COST_FIELDS", "Cost", "RunScore", "parse_cost", "run_measures", "score_run"]
 
@@ -113,7 +114,8 @@ def parse_cost(items) -> Cost:
 def run_measures(trace) -> dict:
     """What the cost reads from one run: ``status``, ``t_fail`` [s] (``None`` if it finished),
     ``duration`` [s] (the scenario's),
-    ``rms_position_error`` [m], ``rms_orientation_error`` [rad], ``rms_force_error`` [N],
+    ``rms_position_error`` [m], ``rms_orientation_error`` [rad] (0 for a task without
+    orientation axes), ``rms_force_error`` [N],
     ``rms_master_effort``, ``rms_slave_effort`` [N], ``chattering_index`` [N/s]; ``None``
     where undefined (definitions as in :data:`bilateral.compare.METRICS`)."""
     n = trace.n_rows
@@ -126,13 +128,16 @@ def run_measures(trace) -> dict:
                   "rms_master_effort", "rms_slave_effort", "chattering_index"):
             out[k] = None
         return out
+    pos, rot = (list(a) for a in task_axes(trace.scenario))  # x, y and phi on the paper's arm
     e = trace["xs"] - trace["xm"]
-    ef = trace["fh"][:, :2] - trace["fe"][:, :2]
+    ef = trace["fh"][:, pos] - trace["fe"][:, pos]
     fs = trace["fs"]
     span = float(trace.t[-1] - trace.t[0])
     vals = {
-        "rms_position_error": math.sqrt(float(np.mean(np.sum(e[:, :2] ** 2, axis=1)))),
-        "rms_orientation_error": math.sqrt(float(np.mean(e[:, 2] ** 2))),
+        "rms_position_error": math.sqrt(float(np.mean(np.sum(e[:, pos] ** 2, axis=1)))),
+        # a task without orientation axes (position, x) has no orientation to err in
+        "rms_orientation_error": (math.sqrt(float(np.mean(np.sum(e[:, rot] ** 2, axis=1))))
+                                  if rot else 0.0),
         "rms_force_error": math.sqrt(float(np.mean(np.sum(ef ** 2, axis=1)))),
         "rms_master_effort": math.sqrt(float(np.mean(np.sum(trace["fm"] ** 2, axis=1)))),
         "rms_slave_effort": math.sqrt(float(np.mean(np.sum(fs ** 2, axis=1)))),

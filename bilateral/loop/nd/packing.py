@@ -112,7 +112,8 @@ def pack_nd(scenario) -> NdRun:
         y0=np.concatenate([master.q0, master.qd0, slave.q0, slave.qd0]), master=master,
         slave=slave, dims=dims, force_parts=nd_force_parts(scenario, dims.d),
         built=pair.build(scenario, master, slave),
-        chan=mapping_setup(scenario, build_channel(scenario.channel, sim), dims.d),
+        chan=mapping_setup(scenario, build_channel(scenario.channel, sim, seed=scenario.seed),
+                           dims.d),
         pair=pair, channel=mapped_channel_of(scenario))
 
 

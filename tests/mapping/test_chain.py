@@ -14,6 +14,8 @@ from bilateral.mapping.replay import mapped_reference
 SHORT = {"simulation.duration": 2.0}
 
 
+# compiles a loop of its own (minutes cold on 2 cores); CI runs it with the slow checks
+@pytest.mark.slow
 def test_an_identity_mapping_through_the_wrapper_is_bit_identical_on_chain_arms():
     base = bilateral.load_scenario("haptic3-puma560", SHORT)
     wrapped = base.replace(**{"mapping.clutch": [[50.0, 60.0]]})

@@ -70,6 +70,8 @@ def test_origins_and_per_axis_scales_map_each_axis():
     assert tr.xs[-1, 1] == pytest.approx(0.5 * 0.02, abs=2e-4)   # y: half the master's 2 cm
 
 
+# compiles a loop of its own (minutes cold on 2 cores); CI runs it with the slow checks
+@pytest.mark.slow
 def test_force_scale_is_what_the_master_is_given():
     # the proposed master renders M_dm a_m = f_h - s_f f_e - B_dm xd_m - K_dm (x_m - x_s / s_p)
     # (an ideal channel: the packet of the tick); the logged a_m must satisfy it to rounding
@@ -124,6 +126,8 @@ def test_a_recorded_clutch_is_the_same_as_its_intervals(tmp_path, monkeypatch):
     assert np.array_equal(a.data, b.data)
 
 
+# compiles a loop of its own (minutes cold on 2 cores); CI runs it with the slow checks
+@pytest.mark.slow
 def test_a_batch_runs_mapped_and_plain_scenarios_bit_for_bit():
     plain = bilateral.load_scenario("paper-fig4", {"simulation.duration": 0.5})
     mapped = plain.replace(**{"mapping.position_scale": 1.5, "mapping.clutch": [[0.2, 0.3]]})

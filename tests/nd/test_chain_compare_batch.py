@@ -57,6 +57,8 @@ def test_a_pair_without_a_chain_version_ends_compare_with_status_2(tmp_path, cap
         in err[0]
 
 
+# compiles a loop of its own (minutes cold on 2 cores); CI runs it with the slow checks
+@pytest.mark.slow
 def test_compare_on_the_6d_pair_measures_positions_and_orientations(tmp_path, capsys):
     out = tmp_path / "cmp"
     assert main(["compare", "puma560-fig4", "--controllers", "proposed,model-based",

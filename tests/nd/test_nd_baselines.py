@@ -12,7 +12,9 @@ GROUPS = ("qm", "qs", "xm", "xs", "vm", "vs", "fh", "fe", "fm", "fs", "am", "S")
 
 # a cold numba cache compiles the loop of each combination of parts and dimensions first
 # (minutes on a loaded 2-core machine); warm, each test takes seconds
-pytestmark = pytest.mark.timeout(1200)
+# each test compiles the chain loop of a pair (minutes cold on 2 cores); CI runs them with
+# the slow checks
+pytestmark = [pytest.mark.slow, pytest.mark.timeout(1200)]
 
 
 def _pair(kind, duration, **over):

@@ -31,6 +31,8 @@ def test_the_unfiltered_channel_is_the_lossless_closed_form(drift):
     assert np.all(ll.holds)
 
 
+# compiles a loop of its own (minutes cold on 2 cores); CI runs it with the slow checks
+@pytest.mark.slow
 def test_the_filtered_channel_stays_absolutely_stable():
     # the first-order filter on each incoming wave has gain <= 1, so the channel stays
     # passive (Niemeyer and Slotine): Llewellyn holds at every frequency and for any delay

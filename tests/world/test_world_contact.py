@@ -9,6 +9,10 @@ import bilateral
 from bilateral.cli.main import main
 from bilateral.world.driver import simulate_world
 
+# the MuJoCo world's tick compiles for the scene's pair (minutes cold on 2 cores); CI runs
+# these with the slow checks
+pytestmark = [pytest.mark.slow, pytest.mark.timeout(1200)]
+
 CONTACT = {"simulation.duration": 1.5}  # the tool reaches the wall at about 0.9 s
 
 

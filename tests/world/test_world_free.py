@@ -27,6 +27,8 @@ def _pair(overrides, scene=None):
     return world, compiled
 
 
+# compiles a loop of its own (minutes cold on 2 cores); CI runs it with the slow checks
+@pytest.mark.slow
 def test_without_contact_the_mujoco_slave_is_the_compiled_slave():
     world, compiled = _pair({})
     assert np.abs(compiled["xs"][:, 0]).max() > 0.05  # the slave moves 5 cm and more

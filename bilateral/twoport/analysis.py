@@ -76,9 +76,7 @@ class Analysis:
     def unstable_port_poles(self) -> np.ndarray:
         """Poles of ``h11``, ``h22`` on or outside the unit circle (:mod:`.ports`); empty when
         Llewellyn's precondition holds."""
-        from .ports import unstable_port_poles
-
-        return unstable_port_poles(self.linear.two_port)
+        return self.linear.unstable_port_poles()
 
     def verdicts(self) -> list[tuple[str, str, str]]:
         """Rows ``(check, value, verdict)`` of the short table. Llewellyn's conditions and the
@@ -135,8 +133,10 @@ class Analysis:
                             "slave_to_master": self.linear.delays[1]},
             "operating_point": {"q_m": list(core.pose[0]), "q_s": list(core.pose[1])},
             "linearisation_notes": list(core.notes),
-            "states": {"two_port": int(self.linear.two_port.nstates),
-                       "closed_loop": int(self.linear.closed_loop.nstates)},
+            "states": {"two_port": self.linear.free_two_port.nstates,
+                       "closed_loop": self.linear.free_closed_loop.nstates,
+                       "delay_free_two_port": int(self.linear.free_two_port.free.nstates),
+                       "delay_free_closed_loop": int(self.linear.free_closed_loop.free.nstates)},
             "closed_loop_spectral_radius": self.linear.spectral_radius(),
             "environment": {"K_e": core.Z_e[0].tolist(), "B_e": core.Z_e[1].tolist()},
             "operator": {"K_h": core.Z_h[0].tolist(), "B_h": core.Z_h[1].tolist()},

@@ -41,6 +41,7 @@ Two models result (:class:`LinearLoop`):
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
 import scipy.linalg
@@ -450,28 +451,45 @@ def channel_delays(scenario) -> tuple[int, int]:
 class LinearLoop:
     """A scenario's loop linearised at an operating point (see the module doc).
 
+    The frequency responses and the stability tests use the delay-free models with the
+    channel's ``z^-d`` (:mod:`.delay_free`, :class:`~.delayed.DelayedLTI`): a few tens of
+    states whatever the delay. The state-space models with the delays as shift registers,
+    :attr:`two_port` and :attr:`closed_loop`, are built only when asked for.
+
     Attributes
     ----------
     core : CoreLinearisation
-    two_port, closed_loop : control.StateSpace
-        Discrete time (``dt``); inputs, outputs and states named.
     delays : tuple of int
         Ticks master to slave, slave to master.
+    free_two_port, free_closed_loop : DelayedLTI
+        The ports open (inputs ``f_h``, ``f_e``) and closed by the scenario's operator and
+        environment (input ``alpha_0``); each ``.free`` is a discrete python-control model.
     """
 
     core: CoreLinearisation
-    two_port: object
-    closed_loop: object
     delays: tuple
+    free_two_port: object
+    free_closed_loop: object
 
     @property
     def dt(self) -> float:
         return self.core.dt
 
+    @cached_property
+    def two_port(self):
+        """:func:`assemble` with the ports open: ``control.StateSpace``, discrete, the delays
+        as shift registers (thousands of states for a long delay; built on first use)."""
+        return assemble(self.core, self.delays[0], self.delays[1], False)
+
+    @cached_property
+    def closed_loop(self):
+        """:func:`assemble` closed by the operator and the environment (built on first use)."""
+        return assemble(self.core, self.delays[0], self.delays[1], True)
+
     def admittance(self, w) -> np.ndarray:
         """``[v_m; v_s] = Y [f_h; f_e]`` at ``z = exp(j w dt)``, shape (n, 6, 6) complex."""
-        resp = self.two_port(np.exp(1j * np.asarray(w, float) * self.dt))
-        return np.moveaxis(np.asarray(resp)[6:12, :, :], -1, 0)
+        z = np.exp(1j * np.asarray(w, float) * self.dt)
+        return self.free_two_port.response(z)[:, 6:12, :]
 
     def environment_impedance(self, w) -> np.ndarray:
         """The scenario's linearised environment ``Z_e(jw) = B_e + K_e / (jw)``, (n, 3, 3)."""
@@ -479,14 +497,39 @@ class LinearLoop:
         s = 1j * np.asarray(w, float)[:, None, None]
         return B[None] + K[None] / s
 
+    @cached_property
+    def _rho(self) -> float:
+        from .delayed import spectral_radius
+
+        return spectral_radius(self.free_closed_loop.companion()[0])
+
     def spectral_radius(self) -> float:
-        """Largest eigenvalue magnitude of the closed loop (< 1: stable)."""
-        return float(np.max(np.abs(np.linalg.eigvals(self.closed_loop.A))))
+        """Largest eigenvalue magnitude of the closed loop (< 1: stable): of its companion
+        matrix (the delays as shift registers), densely up to
+        :data:`~.delayed.DENSE_LIMIT` states, else by ARPACK on the sparse matrix."""
+        return self._rho
+
+    @cached_property
+    def _port_poles(self) -> np.ndarray:
+        from .delayed import DENSE_LIMIT
+        from .ports import sparse_unstable_port_poles, unstable_port_poles
+
+        if self.free_two_port.nstates <= DENSE_LIMIT:
+            return unstable_port_poles(self.two_port)
+        return sparse_unstable_port_poles(self.free_two_port)
+
+    def unstable_port_poles(self) -> np.ndarray:
+        """Poles of ``h11``, ``h22`` on or outside the unit circle (:mod:`.ports`): from the
+        dense Rosenbrock pencil of :attr:`two_port` up to :data:`~.delayed.DENSE_LIMIT`
+        states, else by ARPACK on the zero dynamics (:func:`.ports.sparse_unstable_port_poles`)."""
+        return self._port_poles
 
 
 def linearise(scenario, pose=None) -> LinearLoop:
     """Linearise a validated scenario (see the module doc); both models at its own delay."""
+    from .delay_free import delayed_loop
+
     core = linearise_core(scenario, pose)
     d_ms, d_sm = channel_delays(core.scenario)
-    return LinearLoop(core, assemble(core, d_ms, d_sm, False), assemble(core, d_ms, d_sm, True),
-                      (d_ms, d_sm))
+    return LinearLoop(core, (d_ms, d_sm), delayed_loop(core, d_ms, d_sm, False),
+                      delayed_loop(core, d_ms, d_sm, True))

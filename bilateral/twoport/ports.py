@@ -64,14 +64,16 @@ def _hybrid_at(two_port, z, m):
     return hybrid_from_admittance(Y[None, 2 * m:4 * m, :])[0]
 
 
-def is_pole(two_port, z0: complex, m: int | None = None) -> bool:
-    """Whether ``h11`` or ``h22`` grows near ``z0`` (module doc): a pole ``H`` shows."""
+def is_pole(two_port, z0: complex, m: int | None = None, hybrid_at=None) -> bool:
+    """Whether ``h11`` or ``h22`` grows near ``z0`` (module doc): a pole ``H`` shows.
+    ``hybrid_at(z)`` evaluates ``H`` at a complex ``z`` (default: a dense solve on
+    ``two_port``)."""
     m = two_port.noutputs // 4 if m is None else m
     out = []
     for eps in (1e-6, 1e-3):
         z = z0 * (1.0 + eps) if abs(z0) > 0 else eps
         try:
-            h = _hybrid_at(two_port, z, m)
+            h = _hybrid_at(two_port, z, m) if hybrid_at is None else hybrid_at(z)
         except Exception:   # Y11 singular there: h11 infinite
             return True
         out.append(max(np.linalg.norm(h[:m, :m], 2), np.linalg.norm(h[m:, m:], 2)))
@@ -88,3 +90,62 @@ def unstable_port_poles(two_port, m: int | None = None) -> np.ndarray:
 def precondition_holds(two_port, m: int | None = None) -> bool:
     """Whether ``h11`` and ``h22`` have no pole on or outside the unit circle."""
     return unstable_port_poles(two_port, m).size == 0
+
+
+def sparse_unstable_port_poles(delayed, m: int | None = None, k0: int = 6) -> np.ndarray:
+    """:func:`unstable_port_poles` of a large two-port with delays (a
+    :class:`~.delayed.DelayedLTI`, the ports open) without its dense pencil.
+
+    The channel ``f_h -> v_m`` has no feedthrough (``v_m`` is read from the plant's state at
+    the tick) and relative degree one (``C_v B_h``, the velocity a force held over one tick
+    gives, is invertible), so its invariant zeros are the eigenvalues of the zero dynamics
+    ``P A``, ``P = I - B_h (C_v B_h)^-1 C_v`` (the output held at zero by
+    ``f_h = -(C_v B_h)^-1 C_v A x``), apart from ``m`` eigenvalues at 0 that ``P`` adds. ARPACK
+    finds those of largest magnitude on the sparse companion matrix (``k0`` of them, doubled
+    until the smallest found is inside the unit circle); the candidates on or outside it are
+    kept if ``H``, evaluated with the delays as ``z^-d`` at that ``z``, shows them
+    (:func:`is_pole`).
+
+    Raises
+    ------
+    ParameterError
+        ``v_m`` has a feedthrough from ``f_h`` or ``C_v B_h`` is singular (no such model is
+        built by :func:`~.delay_free.delayed_loop`).
+    """
+    import scipy.sparse.linalg as spla
+
+    from ..errors import ParameterError
+    from .delayed import largest_eigenvalues
+    from .hybrid import hybrid_from_admittance
+
+    A, B, C, D = delayed.companion()
+    m = delayed.n_y // 4 if m is None else m
+    Bh = B[:, :m].toarray()
+    Cv = C[2 * m:3 * m]
+    if abs(D[2 * m:3 * m, :m]).max() > 0:
+        raise ParameterError("two_port: v_m has a feedthrough from f_h; expected none")
+    CB = np.asarray(Cv @ Bh)
+    if np.linalg.cond(CB) > 1e12:
+        raise ParameterError("two_port: C_v B_h is singular; expected relative degree one")
+    K = np.linalg.inv(CB)
+    n = A.shape[0]
+
+    def zero_dynamics(x):
+        ax = A @ x
+        return ax - Bh @ (K @ (Cv @ ax))
+
+    op = spla.LinearOperator((n, n), matvec=zero_dynamics, dtype=float)
+    k = k0
+    while True:
+        z = largest_eigenvalues(op, min(k, n - 3), "sparse")
+        if np.min(np.abs(z)) < 1.0 - UNIT_CIRCLE_TOL or k >= n - 3:
+            break
+        k *= 2
+    cand = z[np.abs(z) >= 1.0 - UNIT_CIRCLE_TOL]
+
+    def hybrid_at(zc):
+        Y = delayed.response(np.array([zc]))[:, 2 * m:4 * m, :]
+        return hybrid_from_admittance(Y)[0]
+
+    return np.array([c for c in cand if is_pole(delayed.free, c, m, hybrid_at)],
+                    dtype=complex)

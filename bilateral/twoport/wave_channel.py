@@ -133,3 +133,56 @@ def closed_form_hybrid(b: float, n: int, z) -> np.ndarray:
     q = 1.0 + D * D
     return np.moveaxis(np.array([[b * (1 - D * D) / q, 2 * D / q],
                                  [-2 * D / q, (1 - D * D) / (q * b)]]), -1, 0)
+
+
+class ReducedDecoder(NamedTuple):
+    """One direction's decoder with its round-trip history taken out of the state:
+    ``s' = A s + B u``, ``out = C s + D u`` with ``s = (filter, replayed filter, position
+    estimate)`` (9) and ``u = (raw (width), local (9), past (3))``, where ``past`` is the
+    replayed filter ``s[3:6]`` of ``lag = 2 n - 1`` ticks before (``z^-lag``): the wave this
+    side sent a round trip ago, which is all the kernel reads of its history."""
+
+    A: np.ndarray
+    B: np.ndarray
+    C: np.ndarray
+    D: np.ndarray
+    width: int
+    lag: int
+
+
+COPY = slice(3, 6)
+"""The replayed filter's entries in a :class:`ReducedDecoder`'s state (the delayed signal)."""
+
+
+def _reduced_map(ip, fp, n, width, s, u):
+    """:func:`_map` with the history zero but for the slot the kernel reads (``past``)."""
+    trip = 2 * n
+    w = np.zeros(3 * (3 + trip))
+    w[0:6] = s[0:6]
+    w[6 + 3 * (trip - 1):9 + 3 * (trip - 1)] = u[width + 9:width + 12]   # a round trip ago
+    w[6 + 3 * trip:] = s[6:9]
+    w2, out = _map(ip, fp, n, width, w, u[:width + 9])
+    return np.concatenate([w2[0:6], w2[6 + 3 * trip:]]), out
+
+
+def reduced_decoders(scenario) -> tuple[ReducedDecoder, ReducedDecoder, int]:
+    """``(slave-to-master, master-to-slave, n)`` as :class:`ReducedDecoder` (the history a
+    delay of ``2 n - 1`` ticks on the replayed filter, :mod:`.delayed`). Exact: the kernel is
+    linear and reads one slot of its history (``tests/twoport/test_delayed.py`` checks the
+    transfer functions against :func:`wave_decoders`)."""
+    from .linearise import _jacobian
+
+    setup = build_wave(scenario.channel, scenario.simulation)
+    n = int(setup.slave_to_master.ip[0])
+    out = []
+    for direction, width in ((setup.slave_to_master, 6), (setup.master_to_slave, 9)):
+        ip, fp = direction.ip, direction.fp
+
+        def f(x, ip=ip, fp=fp, width=width):
+            s2, o = _reduced_map(ip, fp, n, width, x[:9], x[9:])
+            return np.concatenate([s2, o])
+
+        _, J = _jacobian(f, np.zeros(9 + width + 12))
+        out.append(ReducedDecoder(J[:9, :9], J[:9, 9:], J[9:, :9], J[9:, 9:], width,
+                                  2 * n - 1))
+    return out[0], out[1], n

@@ -1,6 +1,6 @@
 """``bilateral analyze NAME_OR_FILE [--out DIR] [--pose Q1,Q2,Q3] [--w-min W] [--w-max W]
 [--points N] [--controllers KIND] [--sine W1,W2,...] [--delay-boundary MAX_TICKS]
-[--sweep-dt DT,...] [--sweep-delay T,...] [--set key=value ...] [--no-figures] [--force]``: the two-port analysis of a scenario's loop
+[--sweep-dt DT,...] [--sweep-delay T,...] [--passive-z-width] [--set key=value ...] [--no-figures] [--force]``: the two-port analysis of a scenario's loop
 linearised at an operating point (``docs/analysis.md``).
 
 Writes ``bode_impedance.png`` (``Z_t`` against ``Z_e``), ``bode_hybrid.png`` (the entries of
@@ -99,6 +99,10 @@ def register(sub) -> None:
     p.add_argument("--sweep-delay", type=_nonnegatives, default=None, metavar="T1,T2,...",
                    help="... and these one-way delays [s] (each a whole number of every dt; "
                         "default: the scenario's dt and delay)")
+    p.add_argument("--passive-z-width", action="store_true",
+                   help="also tabulate the passivity-based Z-width of a 1-DOF mass-damper "
+                        "master (Colgate and Brown: b > K T / 2 + |B|) at the scenario's dt "
+                        "or each --sweep-dt")
     p.add_argument("--no-figures", action="store_true", help="skip the PNG figures")
     p.add_argument("--force", action="store_true", help="replace an earlier analysis.json")
     p.set_defaults(func=run)
@@ -117,6 +121,11 @@ def run(args) -> int:
         scenario = with_controller(args.scenario, args.controllers, overrides=args.overrides)
     else:
         scenario = load_scenario(args.scenario, args.overrides)
+    passive = None
+    if args.passive_z_width:   # checked before the analysis: a planar scenario is refused
+        from ..twoport.passive_zwidth import passive_z_width
+
+        passive = passive_z_width(scenario, args.sweep_dt)
     an = analyze(scenario, pose=args.pose, w_min=args.w_min, w_max=args.w_max,
                  points=args.points)
     out = args.out or f"results/{scenario.name}-analysis"
@@ -136,8 +145,8 @@ def run(args) -> int:
     if hasattr(an, "pair"):   # the 1-DOF closed form: its own checks (docs/analysis.md)
         from ..twoport.onedof_scenario import onedof_crosscheck
 
-        checks, extra = onedof_crosscheck(scenario, an, args.sine, args.delay_boundary,
-                                          args.sweep_dt or args.sweep_delay)
+        sweep = args.sweep_delay or (args.sweep_dt and not args.passive_z_width)
+        checks, extra = onedof_crosscheck(scenario, an, args.sine, args.delay_boundary, sweep)
         data["crosscheck"] = checks
         rows = rows + extra
     elif args.sine or args.delay_boundary:
@@ -147,6 +156,16 @@ def run(args) -> int:
                                         args.boundary_duration)
         data["crosscheck"] = checks
         rows = rows + extra
+    if passive is not None:
+        data["passive_z_width"] = passive
+        for r in passive:
+            rows.append((f"passive Z-width at dt = {r['dt']:g} s (b = {r['device_damping']:g} "
+                         "N s/m)", f"K_max {r['k_max']:.6g} N/m (2 b / T "
+                         f"{r['k_max_closed_form']:.6g})", "info"))
+            rows.append((f"rigid-contact wall K = {r['wall_k']:g} N/m, B = {r['wall_b']:g} "
+                         f"N s/m at dt = {r['dt']:g} s",
+                         f"needs b >= K T / 2 + |B| = {r['wall_required_damping']:.6g} N s/m",
+                         "passive" if r["wall_passive"] else "not passive"))
     if (args.sweep_dt or args.sweep_delay) and not hasattr(an, "pair"):
         from ..twoport.linearise import channel_delays
         from ..twoport.zwidth import z_width_sweep

@@ -372,7 +372,7 @@ def onedof_crosscheck(scenario, analysis, sine_w=None, delay_max=None, sweep=Non
                              "searches delay boundaries)")
     if sweep:
         raise ParameterError("sweep_dt, sweep_delay: the 1-DOF closed form is continuous "
-                             "(no dt); expected --sine only")
+                             "(no dt); expected --sine, or --sweep-dt with --passive-z-width")
     if not sine_w:
         return {}, []
     dt = float(scenario.simulation.dt)

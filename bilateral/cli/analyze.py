@@ -179,7 +179,8 @@ def run(args) -> int:
             rows.append((f"Z-width at dt = {r['dt']:g} s, delay = {r['delay']:g} s",
                          f"{r['z_width_db_min']:.1f} dB at {r['w_at_min']:.3g} rad/s to "
                          f"{r['z_width_db_max']:.1f} dB at {r['w_at_max']:.3g} rad/s",
-                         ("stable" if r["closed_loop_stable"] else "unstable") + ", "
+                         ("stable" if r["closed_loop_stable"] else "unstable")
+                         + f" (spectral radius {r['closed_loop_spectral_radius']:.6f}), "
                          + ("absolutely stable" if r["absolutely_stable"]
                             else "not absolutely stable")))
     atomic_write_json(out / "analysis.json", data)

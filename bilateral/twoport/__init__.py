@@ -4,7 +4,11 @@
   and the Z-width (:class:`Analysis`);
 - :func:`linearise` -- the python-control models alone (:class:`LinearLoop`);
 - :mod:`.onedof` -- the 1-DOF linear pair in closed form;
-- :mod:`.crosscheck` -- the linearisation against the simulator.
+- :mod:`.crosscheck` -- the linearisation against the simulator;
+- :mod:`.delay_free`, :mod:`.delayed` -- the loop with its delays as ``z^-d`` factors on a
+  small delay-free model (:class:`~.delayed.DelayedLTI`), and its eigenvalues by ARPACK;
+- :mod:`.scattering` -- the coupled-axes criterion as ``mu`` of the scattering matrix;
+- :mod:`.passive_zwidth` -- Colgate and Brown's passivity-based Z-width of a 1-DOF device.
 """
 
 from .analysis import Analysis, analyze

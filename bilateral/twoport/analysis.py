@@ -69,6 +69,13 @@ class Analysis:
         """The coupled-axes margin per frequency (:func:`.criteria.multiport_margin`)."""
         return multiport_margin(self.H)[0]
 
+    def scattering_mu(self) -> np.ndarray:
+        """The structured singular value of the scattering matrix per frequency
+        (:func:`.scattering.scattering_mu`; ``<= 1``: the coupled-axes condition holds)."""
+        from .scattering import scattering_mu
+
+        return scattering_mu(self.H)[0]
+
     def z_width(self):
         """``(z_min, z_max, width_db)`` (:func:`.hybrid.z_width`)."""
         return z_width(self.H)
@@ -105,6 +112,12 @@ class Analysis:
         rows.append(("coupled axes (m-DOF)", f"min margin {mm[j]:.4g} at {self.w[j]:.4g} rad/s"
                      + ("" if pre else " (precondition fails)"),
                      "holds" if pre and bool(np.all(mm >= -1e-9)) else "fails"))
+        mu = self.scattering_mu()
+        j = int(np.argmax(mu))
+        rows.append(("coupled axes, mu of the scattering matrix (Li, Tavakoli, Huang)",
+                     f"max mu {mu[j]:.4g} at {self.w[j]:.4g} rad/s"
+                     + ("" if pre else " (precondition fails)"),
+                     "holds" if pre and bool(np.all(mu <= 1.0 + 1e-9)) else "fails"))
         rows.append(("transparency error ||Z_t - Z_e|| / ||Z_e||",
                      f"median {np.nanmedian(te):.3g}, max {np.nanmax(te):.3g}", "info"))
         rows.append(("Z-width per axis (rigid over free)",
@@ -148,6 +161,7 @@ class Analysis:
             "llewellyn_eta": np.where(np.isfinite(ll.eta), ll.eta, 1e300).tolist(),
             "llewellyn_holds": ll.holds.tolist(),
             "multiport_margin": mm.tolist(),
+            "scattering_mu": self.scattering_mu().tolist(),
             "unstable_port_poles": {"re": self.unstable_port_poles().real.tolist(),
                                     "im": self.unstable_port_poles().imag.tolist()},
             "z_width_db": width.tolist(),

@@ -24,8 +24,9 @@ positive semidefinite, ``He(X) = (X + X^*) / 2``. :func:`multiport_margin` retur
 ``max_sigma lambda_min(Q(sigma))`` after scaling the ports to one unit (``>= 0``: holds). For
 ``m = 1`` minimising over ``sigma`` gives back Llewellyn's inequality exactly (tested); for
 ``m > 1`` it is the coupled-axes condition that Li, Tavakoli and Huang (2014) show per-axis
-Llewellyn tests cannot replace. Where this derivation and the print of that paper may differ is
-said in ``docs/analysis.md``.
+Llewellyn tests cannot replace. :mod:`.scattering` reaches the same condition as the
+structured singular value of the scattering matrix (the form of that paper's criterion), and
+``tests/twoport/test_multiport.py`` checks both on cases evaluated by hand.
 """
 
 from __future__ import annotations

@@ -124,8 +124,12 @@ def sine_check(scenario, w_list, axis: int = 0, amplitude: float = 1e-3,
 
 
 def spectral_radius(lin, delay: int) -> float:
-    """Spectral radius of the closed loop with ``delay`` ticks each way."""
-    return float(np.max(np.abs(np.linalg.eigvals(assemble(lin, delay, delay, True).A))))
+    """Spectral radius of the closed loop with ``delay`` ticks each way (its companion matrix,
+    :mod:`.delay_free`: dense up to 600 states, ARPACK beyond)."""
+    from .delay_free import delayed_loop
+    from .delayed import spectral_radius as radius
+
+    return radius(delayed_loop(lin, delay, delay, True).companion()[0])
 
 
 def _bisect(unstable, lo: int, hi: int) -> int:

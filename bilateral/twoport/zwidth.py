@@ -2,8 +2,9 @@
 Hashtrudi-Zaad and Salcudean 2001).
 
 For each control period ``dt`` and one-way delay ``T`` the scenario's loop is linearised again
-(:mod:`.linearise`), and at each frequency of a band the range of impedances the operator can
-feel is taken from ``H`` (:func:`.hybrid.z_width`): from free motion (``Z_e = 0``) to a rigid
+(:mod:`.linearise`, the delay as ``z^-d``: :mod:`.delay_free`), and at each frequency of a
+band the range of impedances the operator can feel is taken from ``H``
+(:func:`.hybrid.z_width`): from free motion (``Z_e = 0``) to a rigid
 environment (``Z_e -> infinity``). A row also says whether the loop with the scenario's own
 operator and environment is stable, and whether the two-port is absolutely stable over the band
 (the coupled-axes criterion), since a range the loop cannot render stably is no range at all.
@@ -16,7 +17,9 @@ import numpy as np
 from ..errors import ParameterError
 from .criteria import multiport_margin
 from .hybrid import check_frequencies, hybrid_from_admittance, z_width
-from .linearise import assemble, linearise_core
+from .delay_free import delayed_loop
+from .delayed import spectral_radius
+from .linearise import linearise_core
 
 
 def z_width_sweep(scenario, dts, delays, w, pose=None) -> list[dict]:
@@ -30,7 +33,8 @@ def z_width_sweep(scenario, dts, delays, w, pose=None) -> list[dict]:
     list of dict
         ``dt``, ``delay``, ``ticks``, ``z_width_db_min``, ``z_width_db_max`` (over ``w`` and
         the axes) and the frequencies where they occur, ``w_at_min``, ``w_at_max`` [rad/s],
-        ``closed_loop_stable``, ``absolutely_stable``.
+        ``closed_loop_spectral_radius``, ``closed_loop_stable`` (it is < 1),
+        ``absolutely_stable``.
 
     Notes
     -----
@@ -61,17 +65,17 @@ def z_width_sweep(scenario, dts, delays, w, pose=None) -> list[dict]:
                 raise ParameterError(f"delay: expected a whole number >= 0 of dt = {dt:g} s, "
                                      f"got {delay}")
             d = int(round(ticks))
-            two = assemble(core, d, d, False)
-            resp = two(np.exp(1j * w * dt))
-            H = hybrid_from_admittance(np.moveaxis(np.asarray(resp)[6:12], -1, 0))
+            resp = delayed_loop(core, d, d, False).response(np.exp(1j * w * dt))
+            H = hybrid_from_admittance(resp[:, 6:12])
             _, _, width = z_width(H)
-            rho = np.max(np.abs(np.linalg.eigvals(assemble(core, d, d, True).A)))
+            rho = spectral_radius(delayed_loop(core, d, d, True).companion()[0])
             lo, hi = np.unravel_index(np.argmin(width), width.shape), np.unravel_index(
                 np.argmax(width), width.shape)
             rows.append({"dt": float(dt), "delay": float(delay), "ticks": d,
                          "z_width_db_min": float(np.min(width)),
                          "z_width_db_max": float(np.max(width)),
                          "w_at_min": float(w[lo[0]]), "w_at_max": float(w[hi[0]]),
+                         "closed_loop_spectral_radius": float(rho),
                          "closed_loop_stable": bool(rho < 1.0),
                          "absolutely_stable": bool(np.all(multiport_margin(H)[0] >= -1e-9))})
     return rows

@@ -159,3 +159,18 @@ def test_mu_of_the_scattering_matrix_agrees_with_the_margin(m):
     np.testing.assert_array_equal(margin[clear] >= 0, mu[clear] <= 1.0)
     if m == 1:
         np.testing.assert_array_equal(llewellyn(H).holds[clear, 0], mu[clear] <= 1.0)
+
+
+def test_both_routes_agree_on_a_linearised_loop():
+    # paper-fig5 under position-position: passes at low frequencies and fails near Nyquist
+    from bilateral.compare.scenarios import with_controller
+    from bilateral.twoport import analyze
+
+    an = analyze(with_controller("paper-fig5", "position-position"), w=np.logspace(0, 3.45, 12))
+    margin, mu = an.multiport_margin(), an.scattering_mu()
+    assert np.any(margin > 1e-6) and np.any(margin < -1e-6)
+    clear = (np.abs(margin) > 1e-7) & (np.abs(mu - 1.0) > 1e-7)
+    np.testing.assert_array_equal(margin[clear] >= 0, mu[clear] <= 1.0)
+    rows = {c: v for c, _, v in an.verdicts()}
+    assert rows["coupled axes, mu of the scattering matrix (Li, Tavakoli, Huang)"] == "fails"
+    assert len(an.to_dict()["scattering_mu"]) == 12

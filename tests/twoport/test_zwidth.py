@@ -52,3 +52,27 @@ def test_sweep_rows_and_consistency_with_the_analysis(pp):
 def test_bad_sweep(pp, dts, delays, w, match):
     with pytest.raises(ParameterError, match=match):
         z_width_sweep(pp, dts, delays, w)
+
+
+def test_the_sweep_is_stable_with_and_without_delay(pp):
+    # an earlier note had position-position at 1 ms unstable with no delay and stable at 10
+    # ticks. Not so, today or at the commit that added the sweep: the slowest mode (the
+    # operator's spring on the pair's common position) has |z| = 0.999888 at no delay and
+    # moves outwards with the delay, 0.999897 at 10 ticks and 0.999905 at 20; at 0.5 ms,
+    # 0.999944 to 0.999953 (the same time constants, 8.9 s to 10.6 s, in ticks of half the
+    # length). Values to 1e-6: the linearisation's differences are exact to ~1e-10.
+    rows = z_width_sweep(pp, [1e-3, 5e-4], [0.0, 0.01, 0.02], W)
+    rho = [r["closed_loop_spectral_radius"] for r in rows]
+    np.testing.assert_allclose(rho, [0.999888, 0.999897, 0.999905, 0.999944, 0.999949,
+                                     0.999953], atol=1e-6)
+    assert all(r["closed_loop_stable"] for r in rows)
+    assert rho[0] < rho[1] < rho[2] and rho[3] < rho[4] < rho[5]
+
+
+@pytest.mark.slow
+def test_the_simulator_agrees_the_sweep_is_stable(pp):
+    # started at rest with a kick of 1e-3 rad/s on the master's joints, 20 s: the envelope
+    # does not grow over the second half at 0, 10 or 20 ticks
+    from bilateral.twoport.crosscheck import grows
+
+    assert not any(grows(pp, d, 20.0) for d in (0, 10, 20))

@@ -179,3 +179,20 @@ def test_wave_link_at_its_own_delay():
     starts = np.arange(8.0, 16.0, 0.5)
     env = [np.log(np.max(np.abs(e[(tr.t >= a) & (tr.t < a + 0.5)]))) for a in starts]
     assert 0.3 < np.polyfit(starts, env, 1)[0] < 0.7
+
+
+@pytest.mark.slow
+def test_cli_on_wave_link_at_its_own_delay(tmp_path, capsys):
+    # the command that had been stopped after 17 minutes (measured now: 13.5 s with figures)
+    import json
+
+    from bilateral.cli.main import main
+
+    out = tmp_path / "wl"
+    assert main(["analyze", "wave-link", "--points", "40", "--no-figures", "--out",
+                 str(out)]) == 0
+    data = json.loads((out / "analysis.json").read_text())
+    assert data["states"] == {"two_port": 2733, "closed_loop": 2733,
+                              "delay_free_two_port": 39, "delay_free_closed_loop": 39}
+    assert data["closed_loop_spectral_radius"] == pytest.approx(1.0005953496912, abs=1e-10)
+    assert "spectral radius 1.000595" in capsys.readouterr().out

@@ -94,7 +94,7 @@ def sine_check(scenario, w_list, axis: int = 0, amplitude: float = 1e-3,
         raise ParameterError(f"axis: expected 0, 1 or 2, got {axis}")
     lin = linearise_core(scenario)
     delays = channel_delays(lin.scenario)
-    rho = np.max(np.abs(np.linalg.eigvals(assemble(lin, *delays, True).A)))
+    rho = _loop_radius(lin, *delays)
     if rho >= 1.0:
         raise ParameterError(f"{scenario.name}: the linear closed loop is unstable (spectral "
                              f"radius {rho:.6g}); expected a stable loop for a sine response")
@@ -124,12 +124,17 @@ def sine_check(scenario, w_list, axis: int = 0, amplitude: float = 1e-3,
 
 
 def spectral_radius(lin, delay: int) -> float:
-    """Spectral radius of the closed loop with ``delay`` ticks each way (its companion matrix,
-    :mod:`.delay_free`: dense up to 600 states, ARPACK beyond)."""
+    """Spectral radius of the closed loop with ``delay`` ticks each way."""
+    return _loop_radius(lin, delay, delay)
+
+
+def _loop_radius(lin, delay_ms: int, delay_sm: int) -> float:
+    """Spectral radius of the closed loop (its companion matrix, :mod:`.delay_free`: dense up
+    to 600 states, ARPACK beyond)."""
     from .delay_free import delayed_loop
     from .delayed import spectral_radius as radius
 
-    return radius(delayed_loop(lin, delay, delay, True).companion()[0])
+    return radius(delayed_loop(lin, delay_ms, delay_sm, True).companion()[0])
 
 
 def _bisect(unstable, lo: int, hi: int) -> int:
@@ -269,8 +274,7 @@ def predicted_gain_boundary(scenario, keys, stable_end: float, unstable_end: flo
         sc = _with_value(scenario, keys, v)
         lin = linearise_core(sc)
         d_ms, d_sm = channel_delays(lin.scenario)
-        rho = np.max(np.abs(np.linalg.eigvals(assemble(lin, d_ms, d_sm, True).A)))
-        return bool(rho >= 1.0)
+        return bool(_loop_radius(lin, d_ms, d_sm) >= 1.0)
 
     _check_bracket(unstable, keys, stable_end, unstable_end, "linear")
     return GainBoundary(_bisect_value(unstable, stable_end, unstable_end, rtol), stable_end,

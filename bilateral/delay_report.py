@@ -74,7 +74,9 @@ def delay_section(out, figures: bool = True, overrides=None, kinds=None,
              f"{DURATION:g} s per run, every controller pair over the network channel "
              "(`none`) and each passivity layer, with no loss and with 20 % independent loss "
              "of each packet (the layers' own rows are lossless where the layer has no loss "
-             "model). A run is stable when it ends normally; the largest stable delay is found "
+             "model). A run is stable when it ends normally within its duration (a slowly "
+             "growing mode can need longer to show; `bilateral analyze` gives the linearised "
+             "loop's spectral radius); the largest stable delay is found "
              "by a scan of the grid and bisection (`docs/channels.md`). The tables' grid points "
              f"are in `{FOLDER}/fig4.csv` and `{FOLDER}/stiff_position_position.csv`.", "",
              f"`{_command()}`:", "", study_markdown(plain),

@@ -122,8 +122,18 @@ def test_waves_keep_position_position_bounded_where_the_delay_breaks_it():
 
 
 def test_wave_link_scenario_is_stable_and_its_plain_delay_is_not():
+    # its whole 20 s: with a 2 Hz filter a mode growing 0.595 /s ends the run at 17.5 s, which
+    # a 10 s run did not show (tests/twoport/test_delayed.py)
+    s = load_scenario("wave-link")
+    assert s.simulation.duration == 20.0
+    tr = simulate(s)
+    assert tr.status == "ok"
+    # bounded under the periodic drive: RMS error over the last 5 s within 1.5 times that of
+    # the first 5 s (a 60 s run measured 3.9 against 3.8 mm over its last and first 10 s; a
+    # mode growing 0.595 /s would multiply it by e^(0.595 * 15) ~ 7,500)
+    e = np.linalg.norm(tr["xs"][:, :2] - tr["xm"][:, :2], axis=1)
+    assert np.sqrt(np.mean(e[tr.t > 15.0] ** 2)) < 1.5 * np.sqrt(np.mean(e[tr.t < 5.0] ** 2))
     s = load_scenario("wave-link", {"simulation.duration": 10.0})
-    assert simulate(s).status == "ok"
     from bilateral.scenario import validate_scenario
 
     plain = s.resolved()

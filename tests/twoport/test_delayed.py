@@ -17,6 +17,9 @@ from bilateral.twoport.wave_channel import reduced_decoders, wave_decoders
 
 W = np.logspace(-1, 3, 40)
 
+# the wave link with a 2 Hz filter on the incoming waves, where the 100 ms loop is unstable
+TWO_HZ = {"channel.filter_cutoff": 2.0}
+
 
 def _echo(g, lag):
     # y = w + g r, p = y, r = z^-L p: y = w / (1 - g z^-L); poles z^L = g, |z| = g^(1/L)
@@ -148,7 +151,7 @@ def test_a_long_wave_link_without_the_big_model():
     # with it and the operator's drive masks the start, so within 0.3 to 0.7 /s (measured 0.47)
     from bilateral.simulate import simulate
 
-    tr = simulate(load_scenario("wave-link"))
+    tr = simulate(load_scenario("wave-link", TWO_HZ))
     assert tr.status == "diverged"
     e = tr["xs"][:, 0] - tr["xm"][:, 0]
     starts = np.arange(8.0, 16.0, 0.5)
@@ -159,10 +162,11 @@ def test_a_long_wave_link_without_the_big_model():
 @pytest.mark.slow
 def test_wave_link_at_its_own_delay():
     # 100 ms: 2,733 states as registers (the analysis took more than 17 minutes on them).
-    # The loop is unstable: a pair of modes at 22.7 rad/s with |z| = 1.000595 per tick, a
+    # With a 2 Hz filter on the waves (the scenario has 1 Hz) the loop
+    # is unstable: a pair of modes at 22.7 rad/s with |z| = 1.000595 per tick, a
     # growth of 0.595 /s; the simulator diverges at 17.5 s (a joint-speed limit), its
     # envelope growing about 0.47 /s from 8 to 16 s under the operator's drive
-    an = analyze(load_scenario("wave-link"), w=np.logspace(-1, 3, 50))
+    an = analyze(load_scenario("wave-link", TWO_HZ), w=np.logspace(-1, 3, 50))
     rho = an.linear.spectral_radius()
     assert rho == pytest.approx(1.0005953496912, abs=1e-10)
     assert an.unstable_port_poles().size == 0
@@ -173,7 +177,7 @@ def test_wave_link_at_its_own_delay():
     # with it and the operator's drive masks the start, so within 0.3 to 0.7 /s (measured 0.47)
     from bilateral.simulate import simulate
 
-    tr = simulate(load_scenario("wave-link"))
+    tr = simulate(load_scenario("wave-link", TWO_HZ))
     assert tr.status == "diverged"
     e = tr["xs"][:, 0] - tr["xm"][:, 0]
     starts = np.arange(8.0, 16.0, 0.5)
@@ -194,5 +198,6 @@ def test_cli_on_wave_link_at_its_own_delay(tmp_path, capsys):
     data = json.loads((out / "analysis.json").read_text())
     assert data["states"] == {"two_port": 2733, "closed_loop": 2733,
                               "delay_free_two_port": 39, "delay_free_closed_loop": 39}
-    assert data["closed_loop_spectral_radius"] == pytest.approx(1.0005953496912, abs=1e-10)
-    assert "spectral radius 1.000595" in capsys.readouterr().out
+    # the scenario as shipped (1 Hz filter) is stable: its slowest mode decays at 4.7e-3 /s
+    assert data["closed_loop_spectral_radius"] == pytest.approx(0.9999953417998, abs=1e-10)
+    assert "spectral radius 0.999995" in capsys.readouterr().out

@@ -421,14 +421,17 @@ def cholesky_solve_into(M, L, b, y, out):
 
 
 @njit(cache=True)
-def forward_dynamics_into(q, qd, tau, ch, work, out):
+def forward_dynamics_into(q, qd, tau, ch, work, out, transforms=True):
     """Joint accelerations ``qdd = M^-1 (tau - C qd - g - damping qd)``, shape (n,).
 
     Cholesky of the CRBA mass matrix. Returns False if ``M`` was not positive definite
     (``out`` then holds NaN), so that a caller can stop with a cause instead of a NaN.
+    ``transforms=False``: ``work.E``, ``work.r`` already hold the joint transforms at ``q``
+    (from :func:`link_frames_into`, say), and are not computed again.
     """
     n = q.shape[0]
-    joint_transforms_into(q, ch, work)  # once for both passes
+    if transforms:
+        joint_transforms_into(q, ch, work)  # once for both passes
     _crba_core(n, ch, work, work.M)
     _rnea_core(q, qd, work.zero, ch, work, True, work.b, False)
     for i in range(n):
@@ -444,10 +447,13 @@ def forward_dynamics_into(q, qd, tau, ch, work, out):
 
 
 @njit(cache=True, inline="always")
-def link_frames_into(q, ch, work):
-    """Rotation ``Rw[i]`` and origin ``pw[i]`` of every link in the base frame."""
+def link_frames_into(q, ch, work, transforms=True):
+    """Rotation ``Rw[i]`` and origin ``pw[i]`` of every link in the base frame (and the joint
+    transforms ``work.E``, ``work.r`` they are made of; ``transforms=False``: those are
+    already at ``q``)."""
     n = q.shape[0]
-    joint_transforms_into(q, ch, work)
+    if transforms:
+        joint_transforms_into(q, ch, work)
     E, r, Rw, pw = work.E, work.r, work.Rw, work.pw
     for i in range(n):
         if i == 0:
@@ -464,11 +470,16 @@ def link_frames_into(q, ch, work):
                                    + Rw[i - 1, a, 2] * E[i, b, 2])
 
 
-@njit(cache=True)
-def tool_pose_into(q, ch, work, rot, pos):
-    """Tool frame in the base frame: rotation ``rot`` (3, 3) and origin ``pos`` (3,) [m]."""
+@njit(cache=True, inline="always")
+def tool_pose_into(q, ch, work, rot, pos, frames=True):
+    """Tool frame in the base frame: rotation ``rot`` (3, 3) and origin ``pos`` (3,) [m].
+
+    ``frames=False``: ``work`` already holds the link frames at ``q``
+    (:func:`link_frames_into`); the same for :func:`jacobian_into` and :func:`jdot_qd_into`.
+    """
     n = q.shape[0]
-    link_frames_into(q, ch, work)
+    if frames:
+        link_frames_into(q, ch, work)
     m = n - 1
     R = work.Rw
     for a in range(3):
@@ -478,8 +489,8 @@ def tool_pose_into(q, ch, work, rot, pos):
                          + R[m, a, 2] * ch.tool_rot[2, b])
 
 
-@njit(cache=True)
-def jacobian_into(q, ch, work, pos, out):
+@njit(cache=True, inline="always")
+def jacobian_into(q, ch, work, pos, out, frames=True):
     """Geometric Jacobian of the tool origin, base frame, rows ``(v; w)``, shape (6, n).
 
     ``out[:3] qd`` is the tool origin's velocity [m/s], ``out[3:] qd`` the tool's angular
@@ -487,7 +498,8 @@ def jacobian_into(q, ch, work, pos, out):
     ``mj_jac`` at the tool point). ``pos`` (3,) receives the tool origin [m].
     """
     n = q.shape[0]
-    link_frames_into(q, ch, work)
+    if frames:
+        link_frames_into(q, ch, work)
     for a in range(3):
         pos[a] = _tool_point(work, ch, n - 1, a)
     for i in range(n):
@@ -502,12 +514,13 @@ def jacobian_into(q, ch, work, pos, out):
             out[3, i] = out[4, i] = out[5, i] = 0.0
 
 
-@njit(cache=True)
-def jdot_qd_into(q, qd, ch, work, out):
+@njit(cache=True, inline="always")
+def jdot_qd_into(q, qd, ch, work, out, frames=True):
     """``Jdot qd``, shape (6,): the tool origin's classical acceleration (base frame) and its
     angular acceleration when ``qdd = 0``, so that ``(a; alpha) = J qdd + Jdot qd``."""
     n = q.shape[0]
-    link_frames_into(q, ch, work)
+    if frames:
+        link_frames_into(q, ch, work)
     # world-frame recursion over the link origins (classical, not spatial, accelerations)
     w0 = w1 = w2 = 0.0  # angular velocity of the parent
     al0 = al1 = al2 = 0.0  # angular acceleration of the parent

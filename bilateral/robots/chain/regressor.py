@@ -47,51 +47,59 @@ BASE_TOL = 1e-8
 """Relative threshold on the pivots of the QR of stacked regressors (see the module text)."""
 
 
+@njit(cache=True, inline="always")
+def _link_columns_into(i, work):
+    """The 10 columns of link ``i``'s parameters as spatial forces in its own frame, into
+    ``work.F`` (rows: moment, force; needs :func:`_forward_pass`)."""
+    w, v, aw, av, F = work.w, work.v, work.aw, work.av, work.F
+    w0, w1, w2 = w[i, 0], w[i, 1], w[i, 2]
+    x0, x1, x2 = _cross(w0, w1, w2, v[i, 0], v[i, 1], v[i, 2])
+    ac0, ac1, ac2 = av[i, 0] + x0, av[i, 1] + x1, av[i, 2] + x2  # classical acceleration
+    al0, al1, al2 = aw[i, 0], aw[i, 1], aw[i, 2]
+    # column m: (0, ac)
+    F[0, 0] = F[1, 0] = F[2, 0] = 0.0
+    F[3, 0], F[4, 0], F[5, 0] = ac0, ac1, ac2
+    # columns h_k: moment e_k x ac ; force al x e_k + w x (w x e_k)
+    for k in range(3):
+        e0 = 1.0 if k == 0 else 0.0
+        e1 = 1.0 if k == 1 else 0.0
+        e2 = 1.0 if k == 2 else 0.0
+        m0, m1, m2 = _cross(e0, e1, e2, ac0, ac1, ac2)
+        a0, a1, a2 = _cross(al0, al1, al2, e0, e1, e2)
+        b0, b1, b2 = _cross(w0, w1, w2, e0, e1, e2)
+        c0, c1, c2 = _cross(w0, w1, w2, b0, b1, b2)
+        F[0, 1 + k], F[1, 1 + k], F[2, 1 + k] = m0, m1, m2
+        F[3, 1 + k], F[4, 1 + k], F[5, 1 + k] = a0 + c0, a1 + c1, a2 + c2
+    # columns (Ixx, Ixy, Iyy, Ixz, Iyz, Izz): moment L(al) + w x L(w) ; force 0
+    for p in range(6):
+        if p == 0:
+            la0, la1, la2, lw0, lw1, lw2 = al0, 0.0, 0.0, w0, 0.0, 0.0
+        elif p == 1:
+            la0, la1, la2, lw0, lw1, lw2 = al1, al0, 0.0, w1, w0, 0.0
+        elif p == 2:
+            la0, la1, la2, lw0, lw1, lw2 = 0.0, al1, 0.0, 0.0, w1, 0.0
+        elif p == 3:
+            la0, la1, la2, lw0, lw1, lw2 = al2, 0.0, al0, w2, 0.0, w0
+        elif p == 4:
+            la0, la1, la2, lw0, lw1, lw2 = 0.0, al2, al1, 0.0, w2, w1
+        else:
+            la0, la1, la2, lw0, lw1, lw2 = 0.0, 0.0, al2, 0.0, 0.0, w2
+        c0, c1, c2 = _cross(w0, w1, w2, lw0, lw1, lw2)
+        F[0, 4 + p], F[1, 4 + p], F[2, 4 + p] = la0 + c0, la1 + c1, la2 + c2
+        F[3, 4 + p] = F[4, 4 + p] = F[5, 4 + p] = 0.0
+
+
 @njit(cache=True)
 def regressor_into(q, qd, qdd, ch, work, out):
     """Regressor ``Y`` with ``Y pi = M qdd + C qd + g`` (no armature), shape (n, 10 n)."""
     n = q.shape[0]
     _forward_pass(q, qd, qdd, ch, work, True)
-    w, v, aw, av, E, r, F = work.w, work.v, work.aw, work.av, work.E, work.r, work.F
+    E, r, F = work.E, work.r, work.F
     for j in range(n):
         for k in range(10 * n):
             out[j, k] = 0.0
     for i in range(n):
-        w0, w1, w2 = w[i, 0], w[i, 1], w[i, 2]
-        x0, x1, x2 = _cross(w0, w1, w2, v[i, 0], v[i, 1], v[i, 2])
-        ac0, ac1, ac2 = av[i, 0] + x0, av[i, 1] + x1, av[i, 2] + x2  # classical acceleration
-        al0, al1, al2 = aw[i, 0], aw[i, 1], aw[i, 2]
-        # column m: (0, ac)
-        F[0, 0] = F[1, 0] = F[2, 0] = 0.0
-        F[3, 0], F[4, 0], F[5, 0] = ac0, ac1, ac2
-        # columns h_k: moment e_k x ac ; force al x e_k + w x (w x e_k)
-        for k in range(3):
-            e0 = 1.0 if k == 0 else 0.0
-            e1 = 1.0 if k == 1 else 0.0
-            e2 = 1.0 if k == 2 else 0.0
-            m0, m1, m2 = _cross(e0, e1, e2, ac0, ac1, ac2)
-            a0, a1, a2 = _cross(al0, al1, al2, e0, e1, e2)
-            b0, b1, b2 = _cross(w0, w1, w2, e0, e1, e2)
-            c0, c1, c2 = _cross(w0, w1, w2, b0, b1, b2)
-            F[0, 1 + k], F[1, 1 + k], F[2, 1 + k] = m0, m1, m2
-            F[3, 1 + k], F[4, 1 + k], F[5, 1 + k] = a0 + c0, a1 + c1, a2 + c2
-        # columns (Ixx, Ixy, Iyy, Ixz, Iyz, Izz): moment L(al) + w x L(w) ; force 0
-        for p in range(6):
-            if p == 0:
-                la0, la1, la2, lw0, lw1, lw2 = al0, 0.0, 0.0, w0, 0.0, 0.0
-            elif p == 1:
-                la0, la1, la2, lw0, lw1, lw2 = al1, al0, 0.0, w1, w0, 0.0
-            elif p == 2:
-                la0, la1, la2, lw0, lw1, lw2 = 0.0, al1, 0.0, 0.0, w1, 0.0
-            elif p == 3:
-                la0, la1, la2, lw0, lw1, lw2 = al2, 0.0, al0, w2, 0.0, w0
-            elif p == 4:
-                la0, la1, la2, lw0, lw1, lw2 = 0.0, al2, al1, 0.0, w2, w1
-            else:
-                la0, la1, la2, lw0, lw1, lw2 = 0.0, 0.0, al2, 0.0, 0.0, w2
-            c0, c1, c2 = _cross(w0, w1, w2, lw0, lw1, lw2)
-            F[0, 4 + p], F[1, 4 + p], F[2, 4 + p] = la0 + c0, la1 + c1, la2 + c2
-            F[3, 4 + p] = F[4, 4 + p] = F[5, 4 + p] = 0.0
+        _link_columns_into(i, work)
         # project on joint i, then move the columns down the chain to every joint j < i
         j = i
         while True:
@@ -117,11 +125,48 @@ def regressor_into(q, qd, qdd, ch, work, out):
 
 @njit(cache=True)
 def base_regressor_into(q, qd, qdd, ch, base_columns, work, out):
-    """Base regressor ``Y_b = Y[:, base_columns]``, shape (n, b), with ``Y_b theta = Y pi``."""
-    regressor_into(q, qd, qdd, ch, work, work.Y)
-    for j in range(q.shape[0]):
-        for k in range(base_columns.shape[0]):
-            out[j, k] = work.Y[j, base_columns[k]]
+    """Base regressor ``Y_b = Y[:, base_columns]``, shape (n, b), with ``Y_b theta = Y pi``.
+
+    Only the base columns are computed (``base_columns`` ascending, as
+    :func:`find_base_parameters` gives them), each by the same operations as in
+    :func:`regressor_into`, so the numbers are those of ``Y[:, base_columns]`` to the bit.
+    """
+    n = q.shape[0]
+    _forward_pass(q, qd, qdd, ch, work, True)
+    E, r, F, ax = work.E, work.r, work.F, ch.axis
+    b = base_columns.shape[0]
+    c = 0
+    for i in range(n):
+        stop = c
+        while stop < b and base_columns[stop] < 10 * (i + 1):
+            stop += 1
+        if stop == c:
+            continue
+        _link_columns_into(i, work)
+        for kk in range(c, stop):
+            k = base_columns[kk] - 10 * i
+            for j in range(i + 1, n):
+                out[j, kk] = 0.0
+            n0, n1, n2, f0, f1, f2 = F[0, k], F[1, k], F[2, k], F[3, k], F[4, k], F[5, k]
+            j = i
+            while True:
+                if ch.jtype[j] == REVOLUTE:
+                    out[j, kk] = ax[j, 0] * n0 + ax[j, 1] * n1 + ax[j, 2] * n2
+                else:
+                    out[j, kk] = ax[j, 0] * f0 + ax[j, 1] * f1 + ax[j, 2] * f2
+                if j == 0:
+                    break
+                # to the parent: n_p = E^T n + r x (E^T f) ; f_p = E^T f
+                t0 = E[j, 0, 0] * f0 + E[j, 1, 0] * f1 + E[j, 2, 0] * f2
+                t1 = E[j, 0, 1] * f0 + E[j, 1, 1] * f1 + E[j, 2, 1] * f2
+                t2 = E[j, 0, 2] * f0 + E[j, 1, 2] * f1 + E[j, 2, 2] * f2
+                c0, c1, c2 = _cross(r[j, 0], r[j, 1], r[j, 2], t0, t1, t2)
+                m0 = E[j, 0, 0] * n0 + E[j, 1, 0] * n1 + E[j, 2, 0] * n2 + c0
+                m1 = E[j, 0, 1] * n0 + E[j, 1, 1] * n1 + E[j, 2, 1] * n2 + c1
+                m2 = E[j, 0, 2] * n0 + E[j, 1, 2] * n1 + E[j, 2, 2] * n2 + c2
+                n0, n1, n2, f0, f1, f2 = m0, m1, m2, t0, t1, t2
+                j -= 1
+        c = stop
 
 
 def standard_parameters(mass, h, ibar) -> np.ndarray:

@@ -20,16 +20,24 @@ at it) where the compiled loop evaluates them at every RK4 stage: their plants d
 Both models get the built-in PUMA 560's armature and no gravity, as the scenario. Each loop's
 plant-only cost (the time in ``aba`` or ``mj_step`` per tick) is reported too.
 
-Run: ``.venv/bin/python bench/chain_loop.py [--ticks N]`` (prints a table, ``--json`` for the
-numbers).
+With ``--baseline DIR`` (a source tree of another commit, e.g. from ``git archive``), the
+compiled loop of ``DIR`` and of this tree are timed too, in fresh processes alternated round
+by round (each tree with its own warm cache): the before/after figures of one run, medians.
+
+Run: ``.venv/bin/python bench/chain_loop.py [--ticks N] [--baseline DIR]`` (prints a table,
+``--json`` for the numbers).
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import os
 import statistics
+import subprocess
+import sys
 import time
+from pathlib import Path
 
 import numpy as np
 
@@ -40,6 +48,43 @@ from bilateral.loop.nd import run as _run
 from bilateral.robots.chain import builtin_path
 
 SCENARIO = "puma560-fig4"
+ROOT = Path(__file__).resolve().parent.parent
+
+_CHILD = """
+import json, statistics, time, bilateral
+s = bilateral.load_scenario({scenario!r}, {{"simulation.duration": {duration!r}}})
+bilateral.simulate(s)
+walls, cpus = [], []
+for _ in range({reps}):
+    c0 = time.process_time()
+    walls.append(bilateral.simulate(s).wall_time_s)
+    cpus.append(time.process_time() - c0)
+n = s.simulation.n_steps
+print(json.dumps({{"file": bilateral.__file__, "rate": n / statistics.median(walls),
+                  "cpu_rate": n / statistics.median(cpus)}}))
+"""
+
+
+def before_after(baseline: Path, ticks: int, rounds: int = 3, reps: int = 3) -> dict:
+    """Compiled-loop rates [ticks/s] of ``baseline`` and this tree: ``rounds`` alternated
+    fresh processes each, ``reps`` timed ``simulate`` calls per process (loop time by the
+    wall clock, and the whole call's CPU time); medians over the rounds."""
+    out = {"baseline": [], "this tree": [], "baseline cpu": [], "this tree cpu": []}
+    code = _CHILD.format(scenario=SCENARIO, duration=ticks * 1e-3, reps=reps)
+    for _ in range(rounds):
+        for label, tree in (("baseline", baseline), ("this tree", ROOT)):
+            env = dict(os.environ, PYTHONPATH=str(tree),
+                       NUMBA_CACHE_DIR=str(tree / ".numba_cache"))
+            res = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True,
+                                 text=True, check=True, cwd=tree)
+            data = json.loads(res.stdout.strip().splitlines()[-1])
+            assert Path(data["file"]).resolve().is_relative_to(tree.resolve()), data
+            out[label].append(data["rate"])
+            out[label + " cpu"].append(data["cpu_rate"])
+    med = {k: statistics.median(v) for k, v in out.items()}
+    return {"rounds": out, "median": med,
+            "speedup": med["this tree"] / med["baseline"],
+            "speedup_cpu": med["this tree cpu"] / med["baseline cpu"]}
 
 
 def _no_integration(t, h, substeps, plant, forces, w):
@@ -152,10 +197,12 @@ def mujoco_loop(scenario) -> dict:
     return _python_loop(scenario, step)
 
 
-def main(ticks: int = 5000, repeat: int = 3) -> dict:
+def main(ticks: int = 5000, repeat: int = 3, baseline: Path | None = None) -> dict:
     scenario = load_scenario(SCENARIO, {"simulation.duration": ticks * 1e-3})
     res = {"compiled": compiled(scenario, repeat), "pinocchio": pinocchio_loop(scenario),
            "mujoco": mujoco_loop(scenario)}
+    if baseline is not None:
+        res["before_after"] = before_after(baseline, ticks, max(3, repeat))
     for key in ("pinocchio", "mujoco"):
         res[key]["compiled_speedup"] = (res["compiled"]["ticks_per_s"]
                                         / res[key]["ticks_per_s"])
@@ -172,6 +219,16 @@ def render(res: dict) -> list[str]:
         r = res[key]
         lines.append(f"| {label} | {r['ticks_per_s']:,.0f} | {r['compiled_speedup']:.1f} | "
                      f"{r['plant_s_per_tick'] * 1e6:.1f} us |")
+    ba = res.get("before_after")
+    if ba is not None:
+        m, r = ba["median"], ba["rounds"]
+        lines += ["", "| compiled loop, alternated processes | ticks/s (loop, wall) | "
+                  "ticks/s (call, CPU) | rounds (wall) |", "| --- | ---: | ---: | --- |"]
+        for key in ("baseline", "this tree"):
+            lines.append(f"| {key} | {m[key]:,.0f} | {m[key + ' cpu']:,.0f} | "
+                         f"{', '.join(f'{v:,.0f}' for v in r[key])} |")
+        lines.append(f"| this tree / baseline | {ba['speedup']:.2f}x | "
+                     f"{ba['speedup_cpu']:.2f}x | |")
     return lines
 
 
@@ -179,7 +236,9 @@ if __name__ == "__main__":
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--ticks", type=int, default=5000)
     ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--baseline", type=Path, default=None,
+                    help="source tree of another commit: its compiled loop timed too")
     ap.add_argument("--json", action="store_true")
     a = ap.parse_args()
-    out = main(a.ticks, a.repeat)
+    out = main(a.ticks, a.repeat, a.baseline)
     print(json.dumps(out, indent=2) if a.json else "\n".join(render(out)))

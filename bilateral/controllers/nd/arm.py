@@ -15,7 +15,7 @@ from typing import NamedTuple
 import numpy as np
 from numba import njit
 
-from ...robots.chain.kernels import ChainArrays, ChainWork, make_work
+from ...robots.chain.kernels import ChainArrays, ChainWork, link_frames_into, make_work
 from ...robots.chain.tasks import task_jacobian_into, task_jdot_qd_into, task_position_into
 from .linalg import lu_factor_into
 
@@ -31,7 +31,10 @@ class NdArm(NamedTuple):
     ch_nom : ChainArrays
         The nominal model (the controllers' regressor, armature and damping).
     work, work_nom : ChainWork
-        Scratch of the chain kernels for each (never shared).
+        Scratch of the chain kernels for each (never shared). After a measurement ``work``
+        holds the true arm's joint transforms and link frames at the measured ``q``, which
+        the integration's first stage reuses: a controller step reads ``meas`` and never
+        writes ``work``.
     task : ndarray of int64, shape (1,)
         Task code (:data:`bilateral.robots.chain.tasks.TASKS`).
     q_home : ndarray, shape (n,)
@@ -111,13 +114,16 @@ def make_nd_arm(arms) -> NdArm:
                                                                       dtype=float))
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def kinematics_into(q, qd, arm):
-    """``x``, ``J`` and ``xd = J qd`` of the true arm at ``(q, qd)``, into ``arm``."""
+    """``x``, ``J`` and ``xd = J qd`` of the true arm at ``(q, qd)``, into ``arm``; the link
+    frames (and the joint transforms) at ``q`` are computed once, into ``arm.work``, for
+    both."""
     task = arm.task[0]
+    link_frames_into(q, arm.ch, arm.work)
     task_position_into(q, arm.q_home, arm.ch, task, arm.R_home, arm.p_home, arm.work, arm.rot,
-                       arm.pos, arm.tmp, arm.x)
-    task_jacobian_into(q, arm.ch, task, arm.work, arm.pos, arm.J6, arm.J)
+                       arm.pos, arm.tmp, arm.x, False)
+    task_jacobian_into(q, arm.ch, task, arm.work, arm.pos, arm.J6, arm.J, False)
     d, n = arm.J.shape
     for i in range(d):
         s = 0.0
@@ -126,10 +132,10 @@ def kinematics_into(q, qd, arm):
         arm.xd[i] = s
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def measure_into(q, qd, arm):
     """The measurement of a tick: :func:`kinematics_into`, ``Jdot qd`` and the LU factors of
     ``J``; returns the smallest pivot of ``J`` relative to its largest (0 when singular)."""
     kinematics_into(q, qd, arm)
-    task_jdot_qd_into(q, qd, arm.ch, arm.task[0], arm.work, arm.a6, arm.jdqd)
+    task_jdot_qd_into(q, qd, arm.ch, arm.task[0], arm.work, arm.a6, arm.jdqd, False)
     return lu_factor_into(arm.J, arm.LU, arm.perm)

@@ -31,15 +31,15 @@ from ..status import STATUS_OK
 
 
 def _arm_qdd(q, qd, tau, f, sign, arm, out):
-    """Joint accelerations of an arm under ``tau + sign J^T f`` (``J`` from
-    :func:`kinematics_into` at ``(q, qd)``), into ``out``."""
+    """Joint accelerations of an arm under ``tau + sign J^T f`` (``J`` and the joint
+    transforms in ``arm.work`` from :func:`kinematics_into` at ``(q, qd)``), into ``out``."""
     d, n = arm.J.shape
     for j in range(n):
         s = tau[j]
         for i in range(d):
             s += sign * arm.J[i, j] * f[i]
         arm.fq[j] = s
-    forward_dynamics_into(q, qd, arm.fq, arm.ch, arm.work, out)
+    forward_dynamics_into(q, qd, arm.fq, arm.ch, arm.work, out, False)
 
 
 def plant_deriv(t, y, plant, forces, w, dy):
@@ -63,8 +63,8 @@ def plant_deriv(t, y, plant, forces, w, dy):
 
 def measured_deriv(y, plant, w, dy):
     """:func:`plant_deriv` at the tick's own time and state, from its measurement (the arms'
-    ``J`` and the forces ``w.fh``, ``w.fe`` evaluated at the tick): the same numbers without
-    the kinematics evaluated again."""
+    ``J``, their joint transforms and the forces ``w.fh``, ``w.fe`` evaluated at the tick):
+    the same numbers without the kinematics evaluated again."""
     arm_m, arm_s = plant
     qm, qdm = y[0:NM], y[NM:2 * NM]
     qs, qds = y[2 * NM:2 * NM + NS], y[2 * NM + NS:2 * NM + 2 * NS]

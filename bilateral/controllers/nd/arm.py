@@ -114,7 +114,7 @@ def make_nd_arm(arms) -> NdArm:
                                                                       dtype=float))
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def kinematics_into(q, qd, arm):
     """``x``, ``J`` and ``xd = J qd`` of the true arm at ``(q, qd)``, into ``arm``; the link
     frames (and the joint transforms) at ``q`` are computed once, into ``arm.work``, for
@@ -132,7 +132,7 @@ def kinematics_into(q, qd, arm):
         arm.xd[i] = s
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def measure_into(q, qd, arm):
     """The measurement of a tick: :func:`kinematics_into`, ``Jdot qd`` and the LU factors of
     ``J``; returns the smallest pivot of ``J`` relative to its largest (0 when singular)."""

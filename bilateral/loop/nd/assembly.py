@@ -153,13 +153,10 @@ def compiled_nd_loop(pair, channel, force_parts, dims: Dims, built):
     k = loop_constants(dims)
     forces_tag = (f"{_ident(op_rec.name)}{'_nd' if op_native else ''}__"
                   f"{_ident(env_rec.name)}{'_nd' if env_native else ''}")
-    # the stages' kernels inlined into the integration (numba IR): no call passes the arms'
-    # tuples of arrays, and no reference count of theirs is taken per stage
-    inline = {"inline": "always"}
-    arm_qdd = _compile(_run._arm_qdd, "_arm_qdd_nd", inline)
-    deriv = _compile(_run.plant_deriv, f"plant_deriv__{forces_tag}__{tag}", inline, **k,
+    arm_qdd = _compile(_run._arm_qdd, "_arm_qdd_nd")
+    deriv = _compile(_run.plant_deriv, f"plant_deriv__{forces_tag}__{tag}", **k,
                      nd_operator_force=op, nd_environment_force=env, _arm_qdd=arm_qdd)
-    measured = _compile(_run.measured_deriv, f"measured_deriv__{tag}", inline, **k,
+    measured = _compile(_run.measured_deriv, f"measured_deriv__{tag}", **k,
                         _arm_qdd=arm_qdd)
     integrate = _compile(_run.integrate_tick, f"integrate_tick__{forces_tag}__{tag}",
                          plant_deriv=deriv, measured_deriv=measured)

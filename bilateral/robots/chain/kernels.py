@@ -470,7 +470,7 @@ def link_frames_into(q, ch, work, transforms=True):
                                    + Rw[i - 1, a, 2] * E[i, b, 2])
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def tool_pose_into(q, ch, work, rot, pos, frames=True):
     """Tool frame in the base frame: rotation ``rot`` (3, 3) and origin ``pos`` (3,) [m].
 
@@ -489,7 +489,7 @@ def tool_pose_into(q, ch, work, rot, pos, frames=True):
                          + R[m, a, 2] * ch.tool_rot[2, b])
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def jacobian_into(q, ch, work, pos, out, frames=True):
     """Geometric Jacobian of the tool origin, base frame, rows ``(v; w)``, shape (6, n).
 
@@ -514,7 +514,7 @@ def jacobian_into(q, ch, work, pos, out, frames=True):
             out[3, i] = out[4, i] = out[5, i] = 0.0
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def jdot_qd_into(q, qd, ch, work, out, frames=True):
     """``Jdot qd``, shape (6,): the tool origin's classical acceleration (base frame) and its
     angular acceleration when ``qdd = 0``, so that ``(a; alpha) = J qdd + Jdot qd``."""

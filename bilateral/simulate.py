@@ -15,12 +15,14 @@ from .interaction import ENVIRONMENTS, OPERATORS
 from .interaction.registry import built_params
 from .loop import STATUS_MESSAGES, STATUS_OK
 from .loop.assembly import loop_for
+from .mapping.channel import channel_of as mapped_channel_of, setup_of as mapping_setup
 from .loop.spans import STATUS_INTERRUPTED, run_in_spans
 from .plants import Arms, build_arm, build_interaction, initial_joint_state
 from .robots.planar3r import SINGULARITY_TOL
 from .robots.registry import is_closed_form
 from .scenario import Scenario, load_scenario
 from .trace import Trace
+from .trace_channel import log_width, trace_columns
 from .trace_layout import N_COLUMNS
 
 __all__ = ["Arms", "PackedRun", "build_arm", "build_interaction", "make_trace", "pack_scenario",
@@ -95,7 +97,7 @@ def pack_scenario(scenario: Scenario) -> PackedRun:
     qm0, qdm0 = initial_joint_state(scenario.master)
     qs0, qds0 = initial_joint_state(scenario.slave)
     return PackedRun(
-        pair=scenario.controllers.kind, channel=scenario.channel.kind,
+        pair=scenario.controllers.kind, channel=mapped_channel_of(scenario).name,
         operator=scenario.operator.kind, environment=scenario.environment.kind,
         n_steps=sim.n_steps, dt=float(sim.dt), substeps=int(sim.substeps),
         log_every=int(sim.log_every), max_speed=float(sim.max_joint_speed),
@@ -106,20 +108,22 @@ def pack_scenario(scenario: Scenario) -> PackedRun:
         env_params=built_params(ENVIRONMENTS.get(scenario.environment.kind), scenario),
         master_params=ctrl.master_params, master_state0=ctrl.master_state0,
         slave_params=ctrl.slave_params, slave_state0=ctrl.slave_state0,
-        chan=build_channel(scenario.channel, sim, seed=scenario.seed))
+        chan=mapping_setup(scenario, build_channel(scenario.channel, sim, seed=scenario.seed),
+                           3))
 
 
 def make_trace(scenario: Scenario, log: np.ndarray, rows: int, status: int, t_fail: float,
                y_last: np.ndarray, wall: float, *, raise_on_divergence: bool = False) -> Trace:
     """The :class:`Trace` of a finished loop (``status`` a ``STATUS_*`` code of the loop, or
     :data:`~bilateral.loop.spans.STATUS_INTERRUPTED`, whose ``t_fail`` is the time reached)."""
+    named = {"columns": trace_columns(scenario)} if log.shape[1] != N_COLUMNS else {}
     if status == STATUS_OK:
-        return Trace(log, "ok", "", float("nan"), y_last, scenario, wall)
+        return Trace(log, "ok", "", float("nan"), y_last, scenario, wall, **named)
     if status == STATUS_INTERRUPTED:
         return Trace(log[:rows], "interrupted", f"interrupted by the user at t = {t_fail:.6g} s",
-                     float(t_fail), y_last, scenario, wall)
+                     float(t_fail), y_last, scenario, wall, **named)
     cause = STATUS_MESSAGES[status]
-    trace = Trace(log[:rows], "diverged", cause, float(t_fail), y_last, scenario, wall)
+    trace = Trace(log[:rows], "diverged", cause, float(t_fail), y_last, scenario, wall, **named)
     if raise_on_divergence:
         raise SimulationDiverged(
             f"simulation diverged at t = {t_fail:.6g} s: {cause}; last good state "
@@ -154,6 +158,11 @@ def simulate(scenario, *, raise_on_divergence: bool = False, progress=None) -> T
     """
     if not isinstance(scenario, Scenario):
         scenario = load_scenario(scenario)
+    if getattr(scenario.slave, "world", None) is not None:  # the slave in a MuJoCo scene
+        from .world.driver import simulate_world
+
+        return simulate_world(scenario, raise_on_divergence=raise_on_divergence,
+                              progress=progress)
     if not is_closed_form(scenario):  # chain arms: the dimension-generic loop
         from .simulate_nd import simulate_nd
 
@@ -161,7 +170,7 @@ def simulate(scenario, *, raise_on_divergence: bool = False, progress=None) -> T
                            progress=progress)
     run = pack_scenario(scenario)
     # every row up to ``rows`` is written by the loop; a diverged run is cut to ``rows``
-    log = np.empty((run.n_rows, N_COLUMNS))
+    log = np.empty((run.n_rows, log_width(scenario)))
     run_loop = loop_for(scenario)
     t0 = time.perf_counter()
     with catch_interrupt() as flag:

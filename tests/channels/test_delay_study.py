@@ -16,8 +16,8 @@ STIFF = {"simulation.duration": 10.0, "controllers.position_position.kp": 1000.0
 def test_study_brackets_the_delay_where_position_position_breaks():
     # measured (tests/channels/test_wave.py): stable at 20 ms one way, diverged at 50 ms;
     # with waves stable at every point of the grid
-    rows = delay_study("paper-fig4", ["position-position"], delays=(0.02, 0.05, 0.1),
-                       losses=(0.0,), overrides=STIFF, bisections=3)
+    rows = delay_study("paper-fig4", ["position-position"], layers=("none", "wave"),
+                       delays=(0.02, 0.05, 0.1), losses=(0.0,), overrides=STIFF, bisections=3)
     plain, wave = rows
     assert (plain.layer, wave.layer) == ("none", "wave")
     assert plain.stable == (True, False, False)
@@ -33,7 +33,7 @@ def test_study_brackets_the_delay_where_position_position_breaks():
     ({"delays": (0.1, 0.05)}, "delays: expected increasing"),
     ({"delays": (-0.01,)}, "delays: expected increasing finite values >= 0"),
     ({"losses": (1.5,)}, r"losses: expected probabilities in \[0, 1\]"),
-    ({"layers": ("tdpa",)}, "layers: expected some of none, wave"),
+    ({"layers": ("fourier",)}, "layers: expected some of none, wave, tdpa, got 'fourier'"),
 ])
 def test_bad_study_settings(kw, words):
     with pytest.raises(ParameterError, match=words):
@@ -61,7 +61,7 @@ def test_command_writes_the_study(tmp_path, capsys):
     ("--delays", "0,abc", "--delays: expected comma-separated numbers"),
     ("--delays", "0.1,0", "--delays: expected increasing"),
     ("--losses", "2", "--losses: expected probabilities"),
-    ("--layers", "tdpa", "--layers: expected some of none, wave"),
+    ("--layers", "fourier", "--layers: expected some of none, wave, tdpa"),
 ])
 def test_command_bad_input_is_one_line(option, value, words, tmp_path, capsys):
     status = main(["delay-study", "--controllers", "proposed", option, value,
@@ -76,7 +76,7 @@ def test_stability_map_shrinks_the_stable_delay_as_the_coupling_stiffens(tmp_pat
     # waves hold over the grid for both
     out = tmp_path / "map"
     assert main(["delay-study", "--controllers", "position-position", "--losses", "0",
-                 "--delays", "0.02,0.05,0.1,0.2", "--bisections", "0",
+                 "--layers", "none,wave", "--delays", "0.02,0.05,0.1,0.2", "--bisections", "0",
                  "--map", "controllers.position_position.kp=300,1000",
                  "--set", "simulation.duration=10", "--set", "controllers.position_position.kd=10",
                  "--out", str(out)]) == 0

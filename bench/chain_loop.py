@@ -51,25 +51,38 @@ SCENARIO = "puma560-fig4"
 ROOT = Path(__file__).resolve().parent.parent
 
 _CHILD = """
-import json, statistics, time, bilateral
+import json, statistics, time, numpy as np, bilateral
+from bilateral.loop.nd import loop_args, loop_of, pack_nd
 s = bilateral.load_scenario({scenario!r}, {{"simulation.duration": {duration!r}}})
 bilateral.simulate(s)
-walls, cpus = [], []
+walls, cpus, loops = [], [], []
 for _ in range({reps}):
     c0 = time.process_time()
     walls.append(bilateral.simulate(s).wall_time_s)
     cpus.append(time.process_time() - c0)
+run = pack_nd(s)
+loop = loop_of(run)
+for _ in range({reps}):
+    grid, plant, forces, ctrl, chan, work = loop_args(run)
+    log = np.empty((run.n_rows, len(run.columns)))
+    c0 = time.thread_time()
+    loop(grid, plant, forces, ctrl, chan, log, (0, run.n_steps), work)
+    loops.append(time.thread_time() - c0)
 n = s.simulation.n_steps
 print(json.dumps({{"file": bilateral.__file__, "rate": n / statistics.median(walls),
-                  "cpu_rate": n / statistics.median(cpus)}}))
+                  "cpu_rate": n / statistics.median(cpus),
+                  "loop_cpu_rate": n / statistics.median(loops)}}))
 """
 
 
 def before_after(baseline: Path, ticks: int, rounds: int = 3, reps: int = 3) -> dict:
     """Compiled-loop rates [ticks/s] of ``baseline`` and this tree: ``rounds`` alternated
     fresh processes each, ``reps`` timed ``simulate`` calls per process (loop time by the
-    wall clock, and the whole call's CPU time); medians over the rounds."""
-    out = {"baseline": [], "this tree": [], "baseline cpu": [], "this tree cpu": []}
+    wall clock, and the whole call's CPU time) and ``reps`` calls of the compiled loop alone
+    (its thread's CPU time: on a loaded machine the figure that load inflates least);
+    medians over the rounds."""
+    out = {"baseline": [], "this tree": [], "baseline cpu": [], "this tree cpu": [],
+           "baseline loop cpu": [], "this tree loop cpu": []}
     code = _CHILD.format(scenario=SCENARIO, duration=ticks * 1e-3, reps=reps)
     for _ in range(rounds):
         for label, tree in (("baseline", baseline), ("this tree", ROOT)):
@@ -81,10 +94,12 @@ def before_after(baseline: Path, ticks: int, rounds: int = 3, reps: int = 3) -> 
             assert Path(data["file"]).resolve().is_relative_to(tree.resolve()), data
             out[label].append(data["rate"])
             out[label + " cpu"].append(data["cpu_rate"])
+            out[label + " loop cpu"].append(data["loop_cpu_rate"])
     med = {k: statistics.median(v) for k, v in out.items()}
     return {"rounds": out, "median": med,
             "speedup": med["this tree"] / med["baseline"],
-            "speedup_cpu": med["this tree cpu"] / med["baseline cpu"]}
+            "speedup_cpu": med["this tree cpu"] / med["baseline cpu"],
+            "speedup_loop_cpu": med["this tree loop cpu"] / med["baseline loop cpu"]}
 
 
 def _no_integration(t, h, substeps, plant, forces, w):
@@ -223,12 +238,14 @@ def render(res: dict) -> list[str]:
     if ba is not None:
         m, r = ba["median"], ba["rounds"]
         lines += ["", "| compiled loop, alternated processes | ticks/s (loop, wall) | "
-                  "ticks/s (call, CPU) | rounds (wall) |", "| --- | ---: | ---: | --- |"]
+                  "ticks/s (call, CPU) | ticks/s (loop alone, CPU) | rounds (loop alone, CPU) |",
+                  "| --- | ---: | ---: | ---: | --- |"]
         for key in ("baseline", "this tree"):
             lines.append(f"| {key} | {m[key]:,.0f} | {m[key + ' cpu']:,.0f} | "
-                         f"{', '.join(f'{v:,.0f}' for v in r[key])} |")
+                         f"{m[key + ' loop cpu']:,.0f} | "
+                         f"{', '.join(f'{v:,.0f}' for v in r[key + ' loop cpu'])} |")
         lines.append(f"| this tree / baseline | {ba['speedup']:.2f}x | "
-                     f"{ba['speedup_cpu']:.2f}x | |")
+                     f"{ba['speedup_cpu']:.2f}x | {ba['speedup_loop_cpu']:.2f}x | |")
     return lines
 
 

@@ -1,7 +1,7 @@
 """SHA-256 of the traces of the dimension-generic loop (chain arms): every controller pair for
 chain arms, both built-in chain scenarios, the pose and the position task, gravity, substeps,
-decimated logging, a delayed channel, each adaptation law and a 3-vector operator and
-environment adapted to the loop.
+decimated logging, a delayed channel, each adaptation law, a 3-vector operator and
+environment adapted to the loop, the 1-DOF task (mass-damper) and the scaled (mapped) channel.
 
     python bench/nd_trace_hashes.py > nd-hashes.json   # on two commits; then: diff the files
 
@@ -21,7 +21,7 @@ import numpy as np
 import bilateral
 from bilateral.compare import with_controller
 
-KINDS = ("proposed", "model-based", "position-position")
+KINDS = ("proposed", "model-based", "position-position", "position-force", "four-channel")
 
 
 def cases() -> list[tuple[str, bilateral.Scenario]]:
@@ -40,6 +40,9 @@ def cases() -> list[tuple[str, bilateral.Scenario]]:
         "simulation.duration": 1.0, "simulation.substeps": 3, "simulation.log_every": 7,
         "master.gravity": True, "slave.gravity": True,
         "controllers.slave.switching": "saturation"})))
+    out.append(("mass-damper-pp", load("mass-damper-pp", {"simulation.duration": 1.0})))
+    out.append(("haptic3-puma560-scaled", load("haptic3-puma560-scaled",
+                                                {"simulation.duration": 1.0})))
     out.append(("planar3r-chain-fig4", load("paper-fig4", {
         "simulation.duration": 2.0, "master.robot": "planar3r-chain",
         "slave.robot": "planar3r-chain"})))

@@ -13,8 +13,8 @@ from __future__ import annotations
 from typing import NamedTuple
 
 import numpy as np
-from numba import njit
 
+from ...robots.chain.jit import kernel
 from ...robots.chain.kernels import ChainArrays, ChainWork, link_frames_into, make_work
 from ...robots.chain.tasks import task_jacobian_into, task_jdot_qd_into, task_position_into
 from .linalg import lu_factor_into
@@ -114,7 +114,7 @@ def make_nd_arm(arms) -> NdArm:
                                                                       dtype=float))
 
 
-@njit(cache=True)
+@kernel
 def kinematics_into(q, qd, arm):
     """``x``, ``J`` and ``xd = J qd`` of the true arm at ``(q, qd)``, into ``arm``; the link
     frames (and the joint transforms) at ``q`` are computed once, into ``arm.work``, for
@@ -132,7 +132,7 @@ def kinematics_into(q, qd, arm):
         arm.xd[i] = s
 
 
-@njit(cache=True)
+@kernel
 def measure_into(q, qd, arm):
     """The measurement of a tick: :func:`kinematics_into`, ``Jdot qd`` and the LU factors of
     ``J``; returns the smallest pivot of ``J`` relative to its largest (0 when singular)."""

@@ -7,10 +7,10 @@ partial pivoting factors it once per tick (:func:`lu_factor_into`), and both ``J
 
 from __future__ import annotations
 
-from numba import njit
+from ...robots.chain.jit import kernel
 
 
-@njit(cache=True)
+@kernel
 def lu_factor_into(A, LU, perm):
     """LU factors of the square ``A`` with partial pivoting: ``A[perm] = L U`` (``L`` unit
     lower, stored below the diagonal of ``LU``). Returns ``min |U_ii| / max |U_ii|`` (0 for a
@@ -43,7 +43,7 @@ def lu_factor_into(A, LU, perm):
     return lo / hi if hi > 0.0 else 0.0
 
 
-@njit(cache=True)
+@kernel
 def lu_solve_into(LU, perm, b, out):
     """``x`` with ``A x = b`` from :func:`lu_factor_into`'s factors, into ``out``."""
     d = LU.shape[0]
@@ -59,7 +59,7 @@ def lu_solve_into(LU, perm, b, out):
         out[i] = s / LU[i, i]
 
 
-@njit(cache=True)
+@kernel
 def lu_solve_t_into(LU, perm, b, tmp, out):
     """``x`` with ``A^T x = b`` from :func:`lu_factor_into`'s factors, into ``out`` (``tmp``
     scratch of the same length)."""
@@ -78,7 +78,7 @@ def lu_solve_t_into(LU, perm, b, tmp, out):
         out[perm[i]] = tmp[i]
 
 
-@njit(cache=True, inline="always")
+@kernel(inline="always")
 def packed_mv(p, off, d, v, i):
     """Row ``i`` of ``A v`` for the ``d x d`` matrix ``A`` row-major at ``p[off:]``."""
     s = 0.0

@@ -10,13 +10,12 @@ J^-1 r``.
 
 from __future__ import annotations
 
-from numba import njit
-
+from ...robots.chain.jit import kernel
 from ...robots.chain.regressor import base_regressor_into
 from .linalg import lu_solve_into, lu_solve_t_into
 
 
-@njit(cache=True)
+@kernel
 def model_torque_into(q, qd, qdd, theta, arm, out):
     """``Y_b(q, qd, qdd) theta + A qdd + D qd`` [N m] into ``out``; ``arm.Yb`` keeps ``Y_b``."""
     base_regressor_into(q, qd, qdd, arm.ch_nom, arm.cols, arm.work_nom, arm.Yb)
@@ -28,7 +27,7 @@ def model_torque_into(q, qd, qdd, theta, arm, out):
         out[j] = s
 
 
-@njit(cache=True)
+@kernel
 def task_model_wrench_into(q, qd, a, theta, arm, out):
     """The model's task wrench ``Mhat_x a + Chat_x xd + ghat_x`` [N, N m] for the task
     acceleration ``a`` (``J``'s factors and ``Jdot qd`` from the tick's measurement in
@@ -41,7 +40,7 @@ def task_model_wrench_into(q, qd, a, theta, arm, out):
     lu_solve_t_into(arm.LU, arm.perm, arm.tq, sc[7], out)
 
 
-@njit(cache=True)
+@kernel
 def regressor_t_into(arm, r, out):
     """``Y_x^T r = Y_b^T J^-1 r`` (``arm.Yb`` of the last model evaluation) into ``out``."""
     sc = arm.sc

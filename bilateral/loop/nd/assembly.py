@@ -17,6 +17,7 @@ from numba import njit
 
 from ..._specialise import respecialise
 from ...controllers.nd.layout import constants
+from ...robots.chain.jit import KERNEL_OPTIONS
 from ...trace_layout_nd import column_offsets
 from ...channels.registry import no_decode
 from ...mapping.channel import is_mapped
@@ -93,7 +94,9 @@ def _compile(template, name, options=None, **rebind):
     key = (name, template, tuple(sorted((k, id(v)) for k, v in rebind.items())))
     func = _CACHE.get(key)
     if func is None:
-        func = njit(cache=True, **(options or {}))(respecialise(template, name, **rebind))
+        # without numba's reference counting, as the chain kernels (robots/chain/jit.py)
+        func = njit(**{**KERNEL_OPTIONS, **(options or {})})(
+            respecialise(template, name, **rebind))
         _CACHE[key] = func
     return func
 

@@ -14,8 +14,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 
+from ...robots.chain.jit import kernel
 from ...controllers.nd.values import task_matrix, task_vector
 from ...errors import ParameterError
 from ...interaction import ENVIRONMENTS, OPERATORS
@@ -26,7 +26,7 @@ from ...interaction.registry import built_params
 # environment: [alpha_s, lambda (d x d)]
 
 
-@njit(cache=True)
+@kernel
 def paper_operator_force_nd(t, x, xd, p, out):
     """``f_h = alpha_0(t) - alpha_m (xd + lambda x)`` [N, N m] for ``d``-vectors."""
     d = x.shape[0]
@@ -41,7 +41,7 @@ def paper_operator_force_nd(t, x, xd, p, out):
         out[i] = a0 - am * r
 
 
-@njit(cache=True)
+@kernel
 def paper_environment_force_nd(t, x, xd, p, out):
     """``f_e = alpha_s (xd + lambda x)`` [N, N m] for ``d``-vectors."""
     d = x.shape[0]

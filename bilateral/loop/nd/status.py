@@ -5,8 +5,8 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
 
+from ...robots.chain.jit import kernel
 from ..status import STATUS_NONFINITE, STATUS_OK, STATUS_SPEED
 
 STATUS_SINGULAR_TASK_MASTER = 5
@@ -30,7 +30,7 @@ SINGULAR_PIVOT = 1e-3
 """Smallest LU pivot of the task Jacobian, relative to the largest, that the loop accepts."""
 
 
-@njit(cache=True)
+@kernel
 def check_nd_state(y, n_m, lower_m, upper_m, lower_s, upper_s, max_speed):
     """``STATUS_*`` of the plant state ``y = (q_m, qd_m, q_s, qd_s)``: finite, joint speeds
     below ``max_speed``, joints inside their limits."""

@@ -30,7 +30,8 @@ import math
 from typing import NamedTuple
 
 import numpy as np
-from numba import njit
+
+from .jit import kernel
 
 REVOLUTE = 0
 PRISMATIC = 1
@@ -120,12 +121,12 @@ def make_work(n: int) -> ChainWork:
 # ------------------------------------------------------------------------ small pieces
 
 
-@njit(cache=True, inline="always")
+@kernel(inline="always")
 def _cross(ax, ay, az, bx, by, bz):
     return ay * bz - az * by, az * bx - ax * bz, ax * by - ay * bx
 
 
-@njit(cache=True, inline="always")
+@kernel(inline="always")
 def _world_axis(work, ch, i):
     """Joint ``i``'s axis in the base frame (needs ``link_frames_into``)."""
     R, u = work.Rw, ch.axis
@@ -134,14 +135,14 @@ def _world_axis(work, ch, i):
             R[i, 2, 0] * u[i, 0] + R[i, 2, 1] * u[i, 1] + R[i, 2, 2] * u[i, 2])
 
 
-@njit(cache=True, inline="always")
+@kernel(inline="always")
 def _tool_point(work, ch, m, a):
     """Component ``a`` of the tool origin in the base frame (needs ``link_frames_into``)."""
     R, t = work.Rw, ch.tool_pos
     return work.pw[m, a] + R[m, a, 0] * t[0] + R[m, a, 1] * t[1] + R[m, a, 2] * t[2]
 
 
-@njit(cache=True, inline="always")
+@kernel(inline="always")
 def joint_transforms_into(q, ch, work):
     """Parent-to-link rotations ``E`` and link origins ``r`` (parent coordinates) at ``q``."""
     E, r = work.E, work.r
@@ -169,7 +170,7 @@ def joint_transforms_into(q, ch, work):
                                                   + P[i, a, 2] * u[i, 2])
 
 
-@njit(cache=True, inline="always")
+@kernel(inline="always")
 def _forward_pass(q, qd, qdd, ch, work, with_gravity, transforms=True):
     """Velocities and spatial accelerations of every link (RNEA's outward pass).
 
@@ -226,7 +227,7 @@ def _forward_pass(q, qd, qdd, ch, work, with_gravity, transforms=True):
         pb0, pb1, pb2 = av[i, 0], av[i, 1], av[i, 2]
 
 
-@njit(cache=True, inline="always")
+@kernel(inline="always")
 def _rnea_core(q, qd, qdd, ch, work, with_gravity, out, transforms=True):
     n = q.shape[0]
     _forward_pass(q, qd, qdd, ch, work, with_gravity, transforms)
@@ -281,38 +282,38 @@ def _rnea_core(q, qd, qdd, ch, work, with_gravity, out, transforms=True):
 # ------------------------------------------------------------------------ dynamics
 
 
-@njit(cache=True)
+@kernel
 def inverse_dynamics_into(q, qd, qdd, ch, work, out):
     """Joint forces ``tau = M(q) qdd + C(q, qd) qd + g(q)`` (RNEA), shape (n,) [N m or N]."""
     _rnea_core(q, qd, qdd, ch, work, True, out)
 
 
-@njit(cache=True)
+@kernel
 def bias_forces_into(q, qd, ch, work, out):
     """Bias forces ``C(q, qd) qd + g(q)`` (RNEA with ``qdd = 0``), shape (n,)."""
     _rnea_core(q, qd, work.zero, ch, work, True, out)
 
 
-@njit(cache=True)
+@kernel
 def gravity_forces_into(q, ch, work, out):
     """Gravity forces ``g(q)`` (RNEA with ``qd = qdd = 0``), shape (n,)."""
     _rnea_core(q, work.zero, work.zero, ch, work, True, out)
 
 
-@njit(cache=True)
+@kernel
 def coriolis_forces_into(q, qd, ch, work, out):
     """Coriolis and centrifugal forces ``C(q, qd) qd`` (RNEA without gravity), shape (n,)."""
     _rnea_core(q, qd, work.zero, ch, work, False, out)
 
 
-@njit(cache=True)
+@kernel
 def mass_matrix_into(q, ch, work, out):
     """Joint-space mass matrix ``M(q)`` (CRBA, Featherstone Table 6.2) plus armature, (n, n)."""
     joint_transforms_into(q, ch, work)
     _crba_core(q.shape[0], ch, work, out)
 
 
-@njit(cache=True, inline="always")
+@kernel(inline="always")
 def _crba_core(n, ch, work, out):
     """CRBA on the transforms already in ``work.E``, ``work.r``."""
     E, r, cm, chh, cI = work.E, work.r, work.cm, work.ch, work.cI
@@ -387,7 +388,7 @@ def _crba_core(n, ch, work, out):
             out[j, i] = val
 
 
-@njit(cache=True, inline="always")
+@kernel(inline="always")
 def cholesky_solve_into(M, L, b, y, out):
     """Solve ``M x = b`` for symmetric positive definite ``M`` by Cholesky; ``x`` into ``out``.
 
@@ -420,7 +421,7 @@ def cholesky_solve_into(M, L, b, y, out):
     return True
 
 
-@njit(cache=True)
+@kernel
 def forward_dynamics_into(q, qd, tau, ch, work, out, transforms=True):
     """Joint accelerations ``qdd = M^-1 (tau - C qd - g - damping qd)``, shape (n,).
 
@@ -446,7 +447,7 @@ def forward_dynamics_into(q, qd, tau, ch, work, out, transforms=True):
 # ------------------------------------------------------------------------ kinematics
 
 
-@njit(cache=True, inline="always")
+@kernel(inline="always")
 def link_frames_into(q, ch, work, transforms=True):
     """Rotation ``Rw[i]`` and origin ``pw[i]`` of every link in the base frame (and the joint
     transforms ``work.E``, ``work.r`` they are made of; ``transforms=False``: those are
@@ -470,7 +471,7 @@ def link_frames_into(q, ch, work, transforms=True):
                                    + Rw[i - 1, a, 2] * E[i, b, 2])
 
 
-@njit(cache=True)
+@kernel
 def tool_pose_into(q, ch, work, rot, pos, frames=True):
     """Tool frame in the base frame: rotation ``rot`` (3, 3) and origin ``pos`` (3,) [m].
 
@@ -489,7 +490,7 @@ def tool_pose_into(q, ch, work, rot, pos, frames=True):
                          + R[m, a, 2] * ch.tool_rot[2, b])
 
 
-@njit(cache=True)
+@kernel
 def jacobian_into(q, ch, work, pos, out, frames=True):
     """Geometric Jacobian of the tool origin, base frame, rows ``(v; w)``, shape (6, n).
 
@@ -514,7 +515,7 @@ def jacobian_into(q, ch, work, pos, out, frames=True):
             out[3, i] = out[4, i] = out[5, i] = 0.0
 
 
-@njit(cache=True)
+@kernel
 def jdot_qd_into(q, qd, ch, work, out, frames=True):
     """``Jdot qd``, shape (6,): the tool origin's classical acceleration (base frame) and its
     angular acceleration when ``qdd = 0``, so that ``(a; alpha) = J qdd + Jdot qd``."""

@@ -37,8 +37,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from numba import njit
 
+from .jit import kernel
 from .kernels import REVOLUTE, _cross, _forward_pass
 
 N_LINK_PARAMETERS = 10
@@ -47,7 +47,7 @@ BASE_TOL = 1e-8
 """Relative threshold on the pivots of the QR of stacked regressors (see the module text)."""
 
 
-@njit(cache=True, inline="always")
+@kernel(inline="always")
 def _link_columns_into(i, work):
     """The 10 columns of link ``i``'s parameters as spatial forces in its own frame, into
     ``work.F`` (rows: moment, force; needs :func:`_forward_pass`)."""
@@ -89,7 +89,7 @@ def _link_columns_into(i, work):
         F[3, 4 + p] = F[4, 4 + p] = F[5, 4 + p] = 0.0
 
 
-@njit(cache=True)
+@kernel
 def regressor_into(q, qd, qdd, ch, work, out):
     """Regressor ``Y`` with ``Y pi = M qdd + C qd + g`` (no armature), shape (n, 10 n)."""
     n = q.shape[0]
@@ -123,7 +123,7 @@ def regressor_into(q, qd, qdd, ch, work, out):
             j -= 1
 
 
-@njit(cache=True)
+@kernel
 def base_regressor_into(q, qd, qdd, ch, base_columns, work, out):
     """Base regressor ``Y_b = Y[:, base_columns]``, shape (n, b), with ``Y_b theta = Y pi``.
 

@@ -69,6 +69,13 @@ class Analysis:
         """The coupled-axes margin per frequency (:func:`.criteria.multiport_margin`)."""
         return multiport_margin(self.H)[0]
 
+    def scattering_mu(self) -> np.ndarray:
+        """The structured singular value of the scattering matrix per frequency
+        (:func:`.scattering.scattering_mu`; ``<= 1``: the coupled-axes condition holds)."""
+        from .scattering import scattering_mu
+
+        return scattering_mu(self.H)[0]
+
     def z_width(self):
         """``(z_min, z_max, width_db)`` (:func:`.hybrid.z_width`)."""
         return z_width(self.H)
@@ -76,9 +83,7 @@ class Analysis:
     def unstable_port_poles(self) -> np.ndarray:
         """Poles of ``h11``, ``h22`` on or outside the unit circle (:mod:`.ports`); empty when
         Llewellyn's precondition holds."""
-        from .ports import unstable_port_poles
-
-        return unstable_port_poles(self.linear.two_port)
+        return self.linear.unstable_port_poles()
 
     def verdicts(self) -> list[tuple[str, str, str]]:
         """Rows ``(check, value, verdict)`` of the short table. Llewellyn's conditions and the
@@ -107,6 +112,12 @@ class Analysis:
         rows.append(("coupled axes (m-DOF)", f"min margin {mm[j]:.4g} at {self.w[j]:.4g} rad/s"
                      + ("" if pre else " (precondition fails)"),
                      "holds" if pre and bool(np.all(mm >= -1e-9)) else "fails"))
+        mu = self.scattering_mu()
+        j = int(np.argmax(mu))
+        rows.append(("coupled axes, mu of the scattering matrix (Li, Tavakoli, Huang)",
+                     f"max mu {mu[j]:.4g} at {self.w[j]:.4g} rad/s"
+                     + ("" if pre else " (precondition fails)"),
+                     "holds" if pre and bool(np.all(mu <= 1.0 + 1e-9)) else "fails"))
         rows.append(("transparency error ||Z_t - Z_e|| / ||Z_e||",
                      f"median {np.nanmedian(te):.3g}, max {np.nanmax(te):.3g}", "info"))
         rows.append(("Z-width per axis (rigid over free)",
@@ -135,8 +146,10 @@ class Analysis:
                             "slave_to_master": self.linear.delays[1]},
             "operating_point": {"q_m": list(core.pose[0]), "q_s": list(core.pose[1])},
             "linearisation_notes": list(core.notes),
-            "states": {"two_port": int(self.linear.two_port.nstates),
-                       "closed_loop": int(self.linear.closed_loop.nstates)},
+            "states": {"two_port": self.linear.free_two_port.nstates,
+                       "closed_loop": self.linear.free_closed_loop.nstates,
+                       "delay_free_two_port": int(self.linear.free_two_port.free.nstates),
+                       "delay_free_closed_loop": int(self.linear.free_closed_loop.free.nstates)},
             "closed_loop_spectral_radius": self.linear.spectral_radius(),
             "environment": {"K_e": core.Z_e[0].tolist(), "B_e": core.Z_e[1].tolist()},
             "operator": {"K_h": core.Z_h[0].tolist(), "B_h": core.Z_h[1].tolist()},
@@ -148,6 +161,7 @@ class Analysis:
             "llewellyn_eta": np.where(np.isfinite(ll.eta), ll.eta, 1e300).tolist(),
             "llewellyn_holds": ll.holds.tolist(),
             "multiport_margin": mm.tolist(),
+            "scattering_mu": self.scattering_mu().tolist(),
             "unstable_port_poles": {"re": self.unstable_port_poles().real.tolist(),
                                     "im": self.unstable_port_poles().imag.tolist()},
             "z_width_db": width.tolist(),

@@ -30,7 +30,8 @@ import math
 from typing import NamedTuple
 
 import numpy as np
-from numba import njit
+
+from .jit import kernel
 
 REVOLUTE = 0
 PRISMATIC = 1
@@ -120,12 +121,12 @@ def make_work(n: int) -> ChainWork:
 # ------------------------------------------------------------------------ small pieces
 
 
-@njit(cache=True, inline="always")
+@kernel(inline="always")
 def _cross(ax, ay, az, bx, by, bz):
     return ay * bz - az * by, az * bx - ax * bz, ax * by - ay * bx
 
 
-@njit(cache=True, inline="always")
+@kernel(inline="always")
 def _world_axis(work, ch, i):
     """Joint ``i``'s axis in the base frame (needs ``link_frames_into``)."""
     R, u = work.Rw, ch.axis
@@ -134,14 +135,14 @@ def _world_axis(work, ch, i):
             R[i, 2, 0] * u[i, 0] + R[i, 2, 1] * u[i, 1] + R[i, 2, 2] * u[i, 2])
 
 
-@njit(cache=True, inline="always")
+@kernel(inline="always")
 def _tool_point(work, ch, m, a):
     """Component ``a`` of the tool origin in the base frame (needs ``link_frames_into``)."""
     R, t = work.Rw, ch.tool_pos
     return work.pw[m, a] + R[m, a, 0] * t[0] + R[m, a, 1] * t[1] + R[m, a, 2] * t[2]
 
 
-@njit(cache=True, inline="always")
+@kernel(inline="always")
 def joint_transforms_into(q, ch, work):
     """Parent-to-link rotations ``E`` and link origins ``r`` (parent coordinates) at ``q``."""
     E, r = work.E, work.r
@@ -169,7 +170,7 @@ def joint_transforms_into(q, ch, work):
                                                   + P[i, a, 2] * u[i, 2])
 
 
-@njit(cache=True, inline="always")
+@kernel(inline="always")
 def _forward_pass(q, qd, qdd, ch, work, with_gravity, transforms=True):
     """Velocities and spatial accelerations of every link (RNEA's outward pass).
 
@@ -226,7 +227,7 @@ def _forward_pass(q, qd, qdd, ch, work, with_gravity, transforms=True):
         pb0, pb1, pb2 = av[i, 0], av[i, 1], av[i, 2]
 
 
-@njit(cache=True, inline="always")
+@kernel(inline="always")
 def _rnea_core(q, qd, qdd, ch, work, with_gravity, out, transforms=True):
     n = q.shape[0]
     _forward_pass(q, qd, qdd, ch, work, with_gravity, transforms)
@@ -281,38 +282,38 @@ def _rnea_core(q, qd, qdd, ch, work, with_gravity, out, transforms=True):
 # ------------------------------------------------------------------------ dynamics
 
 
-@njit(cache=True)
+@kernel
 def inverse_dynamics_into(q, qd, qdd, ch, work, out):
     """Joint forces ``tau = M(q) qdd + C(q, qd) qd + g(q)`` (RNEA), shape (n,) [N m or N]."""
     _rnea_core(q, qd, qdd, ch, work, True, out)
 
 
-@njit(cache=True)
+@kernel
 def bias_forces_into(q, qd, ch, work, out):
     """Bias forces ``C(q, qd) qd + g(q)`` (RNEA with ``qdd = 0``), shape (n,)."""
     _rnea_core(q, qd, work.zero, ch, work, True, out)
 
 
-@njit(cache=True)
+@kernel
 def gravity_forces_into(q, ch, work, out):
     """Gravity forces ``g(q)`` (RNEA with ``qd = qdd = 0``), shape (n,)."""
     _rnea_core(q, work.zero, work.zero, ch, work, True, out)
 
 
-@njit(cache=True)
+@kernel
 def coriolis_forces_into(q, qd, ch, work, out):
     """Coriolis and centrifugal forces ``C(q, qd) qd`` (RNEA without gravity), shape (n,)."""
     _rnea_core(q, qd, work.zero, ch, work, False, out)
 
 
-@njit(cache=True)
+@kernel
 def mass_matrix_into(q, ch, work, out):
     """Joint-space mass matrix ``M(q)`` (CRBA, Featherstone Table 6.2) plus armature, (n, n)."""
     joint_transforms_into(q, ch, work)
     _crba_core(q.shape[0], ch, work, out)
 
 
-@njit(cache=True, inline="always")
+@kernel(inline="always")
 def _crba_core(n, ch, work, out):
     """CRBA on the transforms already in ``work.E``, ``work.r``."""
     E, r, cm, chh, cI = work.E, work.r, work.cm, work.ch, work.cI
@@ -387,7 +388,7 @@ def _crba_core(n, ch, work, out):
             out[j, i] = val
 
 
-@njit(cache=True, inline="always")
+@kernel(inline="always")
 def cholesky_solve_into(M, L, b, y, out):
     """Solve ``M x = b`` for symmetric positive definite ``M`` by Cholesky; ``x`` into ``out``.
 
@@ -420,15 +421,18 @@ def cholesky_solve_into(M, L, b, y, out):
     return True
 
 
-@njit(cache=True)
-def forward_dynamics_into(q, qd, tau, ch, work, out):
+@kernel
+def forward_dynamics_into(q, qd, tau, ch, work, out, transforms=True):
     """Joint accelerations ``qdd = M^-1 (tau - C qd - g - damping qd)``, shape (n,).
 
     Cholesky of the CRBA mass matrix. Returns False if ``M`` was not positive definite
     (``out`` then holds NaN), so that a caller can stop with a cause instead of a NaN.
+    ``transforms=False``: ``work.E``, ``work.r`` already hold the joint transforms at ``q``
+    (from :func:`link_frames_into`, say), and are not computed again.
     """
     n = q.shape[0]
-    joint_transforms_into(q, ch, work)  # once for both passes
+    if transforms:
+        joint_transforms_into(q, ch, work)  # once for both passes
     _crba_core(n, ch, work, work.M)
     _rnea_core(q, qd, work.zero, ch, work, True, work.b, False)
     for i in range(n):
@@ -443,11 +447,14 @@ def forward_dynamics_into(q, qd, tau, ch, work, out):
 # ------------------------------------------------------------------------ kinematics
 
 
-@njit(cache=True, inline="always")
-def link_frames_into(q, ch, work):
-    """Rotation ``Rw[i]`` and origin ``pw[i]`` of every link in the base frame."""
+@kernel(inline="always")
+def link_frames_into(q, ch, work, transforms=True):
+    """Rotation ``Rw[i]`` and origin ``pw[i]`` of every link in the base frame (and the joint
+    transforms ``work.E``, ``work.r`` they are made of; ``transforms=False``: those are
+    already at ``q``)."""
     n = q.shape[0]
-    joint_transforms_into(q, ch, work)
+    if transforms:
+        joint_transforms_into(q, ch, work)
     E, r, Rw, pw = work.E, work.r, work.Rw, work.pw
     for i in range(n):
         if i == 0:
@@ -464,11 +471,16 @@ def link_frames_into(q, ch, work):
                                    + Rw[i - 1, a, 2] * E[i, b, 2])
 
 
-@njit(cache=True)
-def tool_pose_into(q, ch, work, rot, pos):
-    """Tool frame in the base frame: rotation ``rot`` (3, 3) and origin ``pos`` (3,) [m]."""
+@kernel
+def tool_pose_into(q, ch, work, rot, pos, frames=True):
+    """Tool frame in the base frame: rotation ``rot`` (3, 3) and origin ``pos`` (3,) [m].
+
+    ``frames=False``: ``work`` already holds the link frames at ``q``
+    (:func:`link_frames_into`); the same for :func:`jacobian_into` and :func:`jdot_qd_into`.
+    """
     n = q.shape[0]
-    link_frames_into(q, ch, work)
+    if frames:
+        link_frames_into(q, ch, work)
     m = n - 1
     R = work.Rw
     for a in range(3):
@@ -478,8 +490,8 @@ def tool_pose_into(q, ch, work, rot, pos):
                          + R[m, a, 2] * ch.tool_rot[2, b])
 
 
-@njit(cache=True)
-def jacobian_into(q, ch, work, pos, out):
+@kernel
+def jacobian_into(q, ch, work, pos, out, frames=True):
     """Geometric Jacobian of the tool origin, base frame, rows ``(v; w)``, shape (6, n).
 
     ``out[:3] qd`` is the tool origin's velocity [m/s], ``out[3:] qd`` the tool's angular
@@ -487,7 +499,8 @@ def jacobian_into(q, ch, work, pos, out):
     ``mj_jac`` at the tool point). ``pos`` (3,) receives the tool origin [m].
     """
     n = q.shape[0]
-    link_frames_into(q, ch, work)
+    if frames:
+        link_frames_into(q, ch, work)
     for a in range(3):
         pos[a] = _tool_point(work, ch, n - 1, a)
     for i in range(n):
@@ -502,12 +515,13 @@ def jacobian_into(q, ch, work, pos, out):
             out[3, i] = out[4, i] = out[5, i] = 0.0
 
 
-@njit(cache=True)
-def jdot_qd_into(q, qd, ch, work, out):
+@kernel
+def jdot_qd_into(q, qd, ch, work, out, frames=True):
     """``Jdot qd``, shape (6,): the tool origin's classical acceleration (base frame) and its
     angular acceleration when ``qdd = 0``, so that ``(a; alpha) = J qdd + Jdot qd``."""
     n = q.shape[0]
-    link_frames_into(q, ch, work)
+    if frames:
+        link_frames_into(q, ch, work)
     # world-frame recursion over the link origins (classical, not spatial, accelerations)
     w0 = w1 = w2 = 0.0  # angular velocity of the parent
     al0 = al1 = al2 = 0.0  # angular acceleration of the parent

@@ -6,8 +6,16 @@ random examples instead, with the same bounded sizes.
 """
 
 import os
+import signal
 
 from hypothesis import settings
+
+# A shell without job control starts a background command (`make test &` in a script) with
+# SIGINT ignored, and Python then leaves it ignored: the Ctrl-C tests, and the commands they
+# start (which inherit an ignored signal, but not a handler), would never see their interrupt.
+# The suite restores Python's own handler in that case, in every worker.
+if signal.getsignal(signal.SIGINT) is signal.SIG_IGN:
+    signal.signal(signal.SIGINT, signal.default_int_handler)
 
 settings.register_profile("default", derandomize=True, deadline=None, database=None,
                           print_blob=True)

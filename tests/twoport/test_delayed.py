@@ -21,6 +21,20 @@ W = np.logspace(-1, 3, 40)
 TWO_HZ = {"channel.filter_cutoff": 2.0}
 
 
+def _assert_the_simulated_two_hz_link_grows_as_predicted():
+    # the simulator: it stops on a limit, and the tracking error's envelope grows at about
+    # the predicted rate, ln(1.000595) / 1 ms = 0.595 /s; the second pair (0.523 /s) beats
+    # with it and the operator's drive masks the start, so within 0.3 to 0.7 /s (measured 0.47)
+    from bilateral.simulate import simulate
+
+    tr = simulate(load_scenario("wave-link", TWO_HZ))
+    assert tr.status == "diverged"
+    e = tr["xs"][:, 0] - tr["xm"][:, 0]
+    starts = np.arange(8.0, 16.0, 0.5)
+    env = [np.log(np.max(np.abs(e[(tr.t >= a) & (tr.t < a + 0.5)]))) for a in starts]
+    assert 0.3 < np.polyfit(starts, env, 1)[0] < 0.7
+
+
 def _echo(g, lag):
     # y = w + g r, p = y, r = z^-L p: y = w / (1 - g z^-L); poles z^L = g, |z| = g^(1/L)
     free = control.ss(np.zeros((0, 0)), np.zeros((0, 2)), np.zeros((2, 0)),
@@ -146,17 +160,7 @@ def test_a_long_wave_link_without_the_big_model():
     assert "two_port" not in vars(an.linear) and "closed_loop" not in vars(an.linear)
     dense = np.max(np.abs(np.linalg.eigvals(an.linear.closed_loop.A)))
     assert rho == pytest.approx(dense, abs=1e-12)
-    # the simulator: it stops on a limit, and the tracking error's envelope grows at about
-    # the predicted rate, ln(1.000595) / 1 ms = 0.595 /s; the second pair (0.523 /s) beats
-    # with it and the operator's drive masks the start, so within 0.3 to 0.7 /s (measured 0.47)
-    from bilateral.simulate import simulate
-
-    tr = simulate(load_scenario("wave-link", TWO_HZ))
-    assert tr.status == "diverged"
-    e = tr["xs"][:, 0] - tr["xm"][:, 0]
-    starts = np.arange(8.0, 16.0, 0.5)
-    env = [np.log(np.max(np.abs(e[(tr.t >= a) & (tr.t < a + 0.5)]))) for a in starts]
-    assert 0.3 < np.polyfit(starts, env, 1)[0] < 0.7
+    _assert_the_simulated_two_hz_link_grows_as_predicted()
 
 
 @pytest.mark.slow
@@ -172,17 +176,7 @@ def test_wave_link_at_its_own_delay():
     assert an.unstable_port_poles().size == 0
     dense = np.max(np.abs(np.linalg.eigvals(an.linear.closed_loop.A)))
     assert rho == pytest.approx(dense, abs=1e-12)
-    # the simulator: it stops on a limit, and the tracking error's envelope grows at about
-    # the predicted rate, ln(1.000595) / 1 ms = 0.595 /s; the second pair (0.523 /s) beats
-    # with it and the operator's drive masks the start, so within 0.3 to 0.7 /s (measured 0.47)
-    from bilateral.simulate import simulate
-
-    tr = simulate(load_scenario("wave-link", TWO_HZ))
-    assert tr.status == "diverged"
-    e = tr["xs"][:, 0] - tr["xm"][:, 0]
-    starts = np.arange(8.0, 16.0, 0.5)
-    env = [np.log(np.max(np.abs(e[(tr.t >= a) & (tr.t < a + 0.5)]))) for a in starts]
-    assert 0.3 < np.polyfit(starts, env, 1)[0] < 0.7
+    _assert_the_simulated_two_hz_link_grows_as_predicted()
 
 
 @pytest.mark.slow

@@ -18,7 +18,7 @@ import numpy as np
 
 from ..errors import ParameterError
 from .delayed import DelayedLTI
-from .linearise import IN, N_IN, OUT, rk4_map
+from .linearise import IN, N_IN, OUT, port_outputs, rk4_map
 
 
 def delayed_loop(lin, delay_ms: int, delay_sm: int, terminated: bool) -> DelayedLTI:
@@ -134,17 +134,7 @@ def delayed_loop(lin, delay_ms: int, delay_sm: int, terminated: bool) -> Delayed
     A[is_:is_ + ns], B[is_:is_ + ns] = Oz[OUT["ss"].start + ks], Ou[OUT["ss"].start + ks]
     for iw, Az, Au in wave_rows:
         A[iw:iw + nwv], B[iw:iw + nwv] = Az, Au
-    C = np.zeros((12, n))
-    C[:, iy:iy + 12] = lin.out_y
-    D = np.zeros((12, nu))
-    outs = [f"{g}[{i}]" for g in ("x_m", "x_s", "v_m", "v_s") for i in range(3)]
-    if terminated:
-        C = np.vstack([C, Cz[IN["fh"]], Cz[IN["fe"]]])
-        D = np.vstack([D, Cu[IN["fh"]], Cu[IN["fe"]]])
-        outs += [f"{g}[{i}]" for g in ("f_h", "f_e") for i in range(3)]
-        ins = [f"alpha_0[{i}]" for i in range(3)]
-    else:
-        ins = [f"{g}[{i}]" for g in ("f_h", "f_e") for i in range(3)]
+    C, D, outs, ins = port_outputs(lin, Cz, Cu, iy, n, terminated)
     n_y = C.shape[0]
     sent_C, sent_D, lags = [], [], []
     for name, width, lag in delayed:

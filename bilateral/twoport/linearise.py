@@ -315,6 +315,25 @@ def _zoh(A, B, dt):
     return E[:n, :n], E[:n, n:]
 
 
+def port_outputs(lin: CoreLinearisation, Cz, Cu, iy: int, n: int, terminated: bool):
+    """``(C, D, outputs, inputs)`` of an assembled model with ``n`` states (the plant's 12 at
+    ``iy``) and inputs read by ``Cz`` (state) and ``Cu`` (input): outputs ``x_m, x_s, v_m,
+    v_s`` from the plant state, and ``f_h, f_e`` too in the ``terminated`` model, whose
+    inputs are ``alpha_0`` (else ``f_h, f_e``); their labels."""
+    C = np.zeros((12, n))
+    C[:, iy:iy + 12] = lin.out_y
+    D = np.zeros((12, Cu.shape[1]))
+    outs = [f"{g}[{i}]" for g in ("x_m", "x_s", "v_m", "v_s") for i in range(3)]
+    if terminated:
+        C = np.vstack([C, Cz[IN["fh"]], Cz[IN["fe"]]])
+        D = np.vstack([D, Cu[IN["fh"]], Cu[IN["fe"]]])
+        outs += [f"{g}[{i}]" for g in ("f_h", "f_e") for i in range(3)]
+        ins = [f"alpha_0[{i}]" for i in range(3)]
+    else:
+        ins = [f"{g}[{i}]" for g in ("f_h", "f_e") for i in range(3)]
+    return C, D, outs, ins
+
+
 def assemble(lin: CoreLinearisation, delay_ms: int, delay_sm: int, terminated: bool):
     """The discrete-time model for constant delays of ``delay_ms`` (master to slave) and
     ``delay_sm`` ticks, with the ports open (``terminated=False``: inputs ``f_h``, ``f_e``) or
@@ -417,18 +436,7 @@ def assemble(lin: CoreLinearisation, delay_ms: int, delay_sm: int, terminated: b
               start + width * (i - 1):start + width * i] = np.eye(width)
     for iw, Az, Aw in wave_rows:
         A[iw:iw + nwv], B[iw:iw + nwv] = Az, Aw
-    # outputs: x_m, x_s, v_m, v_s from the plant state; in the terminated model f_h, f_e too
-    C = np.zeros((12, n))
-    C[:, iy:iy + 12] = lin.out_y
-    D = np.zeros((12, nw))
-    outs = [f"{g}[{i}]" for g in ("x_m", "x_s", "v_m", "v_s") for i in range(3)]
-    if terminated:
-        C = np.vstack([C, Cz[IN["fh"]], Cz[IN["fe"]]])
-        D = np.vstack([D, Cw[IN["fh"]], Cw[IN["fe"]]])
-        outs += [f"{g}[{i}]" for g in ("f_h", "f_e") for i in range(3)]
-        ins = [f"alpha_0[{i}]" for i in range(3)]
-    else:
-        ins = [f"{g}[{i}]" for g in ("f_h", "f_e") for i in range(3)]
+    C, D, outs, ins = port_outputs(lin, Cz, Cw, iy, n, terminated)
     states = ([f"q_m[{i}]" for i in range(3)] + [f"qd_m[{i}]" for i in range(3)]
               + [f"q_s[{i}]" for i in range(3)] + [f"qd_s[{i}]" for i in range(3)]
               + [f"master_state[{j}]" for j in km] + [f"slave_state[{j}]" for j in ks]

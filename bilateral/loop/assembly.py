@@ -135,11 +135,12 @@ def compiled_loop(parts: Parts):
     k = _plant_kernels(parts.operator, parts.environment)
     master_step, slave_step = parts.pair.steps(parts.modes)
     name = specialisation_name(parts)
-    control = _compile(_run._control_tick, name.replace("run_loop__", "_control_tick__", 1),
-                       {"inline": "always"}, master_step=master_step, slave_step=slave_step,
+    through = _compile(_run._through_channel,
+                       name.replace("run_loop__", "_through_channel__", 1), {"inline": "always"},
                        channel_send=parts.channel.send, channel_receive=parts.channel.receive,
                        channel_decode=parts.channel.decoder)
-    return _compile(_run.run_loop, name, {}, _control_tick=control,
+    return _compile(_run.run_loop, name, {}, master_step=master_step, slave_step=slave_step,
+                    _through_channel=through,
                     channel_end_tick=parts.channel.finisher,
                     operator_force=parts.operator.force,
                     environment_force=parts.environment.force,

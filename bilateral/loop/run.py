@@ -1,8 +1,8 @@
 """The closed loop's template: one function for every controller pair, compiled once per pair.
 
-:func:`run_loop` calls :func:`_control_tick`, which calls the global names ``master_step`` and
-``slave_step``; they name stubs here, and :mod:`bilateral.loop.assembly` compiles a copy of
-both for each controller pair with those names bound to the pair's compiled steps (no dispatch, nothing compiled that the
+:func:`run_loop` calls the global names ``master_step`` and ``slave_step``; they name stubs
+here, and :mod:`bilateral.loop.assembly` compiles a copy of the loop for each controller pair
+with those names bound to the pair's compiled steps (no dispatch, nothing compiled that the
 scenario does not use). :func:`run_batch` runs many loops of one pair over threads.
 
 Arguments are grouped as tuples (numba passes them unboxed):
@@ -21,11 +21,11 @@ Arguments are grouped as tuples (numba passes them unboxed):
     integer-state entries and parameters (:mod:`bilateral.channels.registry`).
 
 The channel's kernels are the global names ``channel_send``, ``channel_receive``,
-``channel_decode`` (the receiving side's decoding, a no-op for most channels) and
-``channel_end_tick`` (the sides' exchange and the channel's own trace columns, a no-op for most
-channels), and the
-operator's and environment's ``operator_drive``, ``operator_force``, ``environment_force`` (here
-and in :mod:`.planar_plant`), bound per part like the controllers' steps.
+``channel_decode`` (the receiving side's decoding, a no-op for most channels; the three are
+called by :func:`_through_channel`) and ``channel_end_tick`` (the sides' exchange and the
+channel's own trace columns, a no-op for most channels), and the operator's and environment's
+``operator_drive``, ``operator_force``, ``environment_force`` (here and in
+:mod:`.planar_plant`), bound per part like the controllers' steps.
 """
 
 from __future__ import annotations
@@ -119,33 +119,13 @@ def _integrate_tick(y, t, h, substeps, tau_m, tau_s, par, tr_m, L_m, jac_m, fh, 
 
 
 @njit(cache=True, inline="always")
-def _control_tick(k, t, dt, y, meas_m, meas_s, fh, fe, ctrl, chan, work):
-    """Both sites at tick ``k``: the slave's packet through the channel, the master's step,
-    its packet through the channel, the slave's step. ``meas_*`` are a side's measured
-    ``(trig, jac, x, xd)``; ``ctrl``, ``work`` as :func:`run_loop` has them, ``chan`` each
-    direction's ``(ip, fp)``. Writes the commands into ``work``'s output vectors and returns
-    the joint torques ``(tau_m, tau_s)`` they give, held over the tick."""
-    tr_m, jac_m, xm, xdm = meas_m
-    tr_s, jac_s, xs, xds = meas_s
-    mp, mstate, sp, sstate = ctrl
-    ip_ms, fp_ms, ip_sm, fp_sm = chan
-    min_, mout, sin_, sout, buf_sm, buf_ms, cs_sm, cs_ms = work
-    channel_send(k, buf_sm, cs_sm, (xs[0], xs[1], xs[2], fe[0], fe[1], fe[2]), ip_sm, fp_sm)
-    rd_sm = channel_receive(k, buf_sm, cs_sm, ip_sm, fp_sm)
-    rd_sm = channel_decode(k, buf_sm, rd_sm, cs_sm, ip_sm, fp_sm,
-                           (xm[0], xm[1], xm[2], xdm[0], xdm[1], xdm[2], fh[0], fh[1], fh[2]))
-    master_inputs_into(min_, xm, xdm, y, fh, buf_sm, rd_sm)
-    master_step(t, mstate, min_, mp, dt, mout, tr_m)
-    am, fm, fs = MASTER_OUT_AM, MASTER_OUT_FM, SLAVE_OUT_FS
-    channel_send(k, buf_ms, cs_ms, (xm[0], xm[1], xm[2], xdm[0], xdm[1], xdm[2],
-                                    mout[am], mout[am + 1], mout[am + 2]), ip_ms, fp_ms)
-    rd_ms = channel_receive(k, buf_ms, cs_ms, ip_ms, fp_ms)
-    rd_ms = channel_decode(k, buf_ms, rd_ms, cs_ms, ip_ms, fp_ms,
-                           (xs[0], xs[1], xs[2], xds[0], xds[1], xds[2], fe[0], fe[1], fe[2]))
-    slave_inputs_into(sin_, xs, xds, y, fe, buf_ms, rd_ms)
-    slave_step(t, sstate, sin_, sp, dt, sout, tr_s)
-    return (joint_torque(jac_m, (mout[fm], mout[fm + 1], mout[fm + 2])),
-            joint_torque(jac_s, (sout[fs], sout[fs + 1], sout[fs + 2])))
+def _through_channel(k, buf, cs, packet, ip, fp, own):
+    """One direction of the channel at tick ``k``: ``packet`` sent, what arrives read and
+    decoded with the receiving side's ``own`` quantities. ``buf``, ``cs``, ``ip``, ``fp`` are
+    the direction's ring buffer, integer state and parameters. Returns the row read."""
+    channel_send(k, buf, cs, packet, ip, fp)
+    rd = channel_receive(k, buf, cs, ip, fp)
+    return channel_decode(k, buf, rd, cs, ip, fp, own)
 
 
 @njit(cache=True, inline="always")
@@ -185,12 +165,16 @@ def run_loop(grid, y0, plant, forces, ctrl, chan, log, span, work):
     at ``k_stop`` (the last good one after a failure).
     """
     n_steps, dt, substeps, log_every, max_speed, sing_tol = grid
-    mstate = ctrl[1]
-    chan_params = (chan[2], chan[3], chan[6], chan[7])   # (ip, fp) of each direction
+    # every array is taken out of its tuple here, once: taken out inside the loop, each would
+    # cost a reference count per tick
+    mp, mstate, sp, sstate = ctrl
+    rows_ms, ncs_ms, ip_ms, fp_ms, rows_sm, ncs_sm, ip_sm, fp_sm = chan
     op, env = forces
     par = (tuple3(plant[0]), tuple6(plant[1]), tuple3(plant[2]), tuple3(plant[3]),
            tuple6(plant[4]), tuple3(plant[5]), op, env)
     theta_mt, theta_st = par[1], par[4]
+    min_, mout, sin_, sout, buf_sm, buf_ms, cs_sm, cs_ms = work
+    am, fm, fs = MASTER_OUT_AM, MASTER_OUT_FM, SLAVE_OUT_FS
     flat = log.reshape(log.size)   # one row is N_COLUMNS consecutive values
     ncol = log.shape[1]
     h = dt / substeps
@@ -212,18 +196,30 @@ def run_loop(grid, y0, plant, forces, ctrl, chan, log, span, work):
         fe = environment_force(t, xs, xds, env)
         L_m = mass_factor(theta_mt, tr_m)
         L_s = mass_factor(theta_st, tr_s)
-        # 2. the master's estimates are logged before their update; 3. the channel and the
-        # controllers, the commands held over the tick
+        # 2. slave -> master through the channel; 3. the controllers, the master's estimates
+        # logged before their update
+        rd_sm = _through_channel(k, buf_sm, cs_sm, (xs[0], xs[1], xs[2], fe[0], fe[1], fe[2]),
+                                 ip_sm, fp_sm, (xm[0], xm[1], xm[2], xdm[0], xdm[1], xdm[2],
+                                                fh[0], fh[1], fh[2]))
+        master_inputs_into(min_, xm, xdm, y, fh, buf_sm, rd_sm)
         logging = log_every > 0 and k == next_log
         base = rows * ncol
         if logging:
             log_estimates(flat, base, mstate)
-        tau_m, tau_s = _control_tick(k, t, dt, y, (tr_m, jac_m, xm, xdm), (tr_s, jac_s, xs, xds),
-                                     fh, fe, ctrl, chan_params, work)
-        channel_end_tick(k, work[4], chan[6], work[5], chan[2], flat, base, logging)
+        master_step(t, mstate, min_, mp, dt, mout, tr_m)
+        rd_ms = _through_channel(k, buf_ms, cs_ms, (xm[0], xm[1], xm[2], xdm[0], xdm[1], xdm[2],
+                                                    mout[am], mout[am + 1], mout[am + 2]),
+                                 ip_ms, fp_ms, (xs[0], xs[1], xs[2], xds[0], xds[1], xds[2],
+                                                fe[0], fe[1], fe[2]))
+        slave_inputs_into(sin_, xs, xds, y, fe, buf_ms, rd_ms)
+        slave_step(t, sstate, sin_, sp, dt, sout, tr_s)
+        channel_end_tick(k, buf_sm, ip_sm, buf_ms, ip_ms, flat, base, logging)
+        # the commands, held over the tick
+        tau_m = joint_torque(jac_m, (mout[fm], mout[fm + 1], mout[fm + 2]))
+        tau_s = joint_torque(jac_s, (sout[fs], sout[fs + 1], sout[fs + 2]))
         # 4. log (state at t_k and the commands applied over the tick)
         if logging:
-            log_row(flat, base, t, y, xm, xs, xdm, xds, fh, fe, work[1], work[3])
+            log_row(flat, base, t, y, xm, xs, xdm, xds, fh, fe, mout, sout)
             rows += 1
             next_log += log_every
         if k == n_steps:

@@ -21,11 +21,11 @@ Arguments are grouped as tuples (numba passes them unboxed):
     integer-state entries and parameters (:mod:`bilateral.channels.registry`).
 
 The channel's kernels are the global names ``channel_send``, ``channel_receive``,
-``channel_decode`` (the receiving side's decoding, a no-op for most channels) and
-``channel_end_tick`` (the sides' exchange and the channel's own trace columns, a no-op for most
-channels), and the
-operator's and environment's ``operator_drive``, ``operator_force``, ``environment_force`` (here
-and in :mod:`.planar_plant`), bound per part like the controllers' steps.
+``channel_decode`` (the receiving side's decoding, a no-op for most channels; the three are
+called by :func:`_through_channel`) and ``channel_end_tick`` (the sides' exchange and the
+channel's own trace columns, a no-op for most channels), and the operator's and environment's
+``operator_drive``, ``operator_force``, ``environment_force`` (here and in
+:mod:`.planar_plant`), bound per part like the controllers' steps.
 """
 
 from __future__ import annotations
@@ -33,7 +33,9 @@ from __future__ import annotations
 import numpy as np
 from numba import njit, prange
 
-from ..controllers.layout import N_MASTER_IN, N_MASTER_OUT, N_SLAVE_IN, N_SLAVE_OUT
+from ..controllers.layout import (
+    MASTER_OUT_AM, MASTER_OUT_FM, N_MASTER_IN, N_MASTER_OUT, N_SLAVE_IN, N_SLAVE_OUT, SLAVE_OUT_FS,
+)
 from .kernels import log_estimates, log_row, master_inputs_into, slave_inputs_into
 from .planar_plant import (
     arm_task, environment_force, joint_torque, mass_factor, master_qdd_factored,
@@ -116,6 +118,26 @@ def _integrate_tick(y, t, h, substeps, tau_m, tau_s, par, tr_m, L_m, jac_m, fh, 
     return y, t_alpha, alpha
 
 
+@njit(cache=True, inline="always")
+def _through_channel(k, buf, cs, packet, ip, fp, own):
+    """One direction of the channel at tick ``k``: ``packet`` sent, what arrives read and
+    decoded with the receiving side's ``own`` quantities. ``buf``, ``cs``, ``ip``, ``fp`` are
+    the direction's ring buffer, integer state and parameters. Returns the row read."""
+    channel_send(k, buf, cs, packet, ip, fp)
+    rd = channel_receive(k, buf, cs, ip, fp)
+    return channel_decode(k, buf, rd, cs, ip, fp, own)
+
+
+@njit(cache=True, inline="always")
+def _measure(y, par):
+    """Both arms' kinematics at the plant state ``y``: the master's ``(trig, jac, x, xd)``
+    (:func:`~.planar_plant.arm_task`), then the slave's, as one 8-tuple (``par`` as
+    :func:`run_loop` has it)."""
+    tr_m, jac_m, xm, xdm = arm_task(y[0], y[1], y[2], y[3], y[4], y[5], par[0], par[2])
+    tr_s, jac_s, xs, xds = arm_task(y[6], y[7], y[8], y[9], y[10], y[11], par[3], par[5])
+    return tr_m, jac_m, xm, xdm, tr_s, jac_s, xs, xds
+
+
 @njit(cache=True)
 def work_buffers(chan):
     """The controllers' input and output vectors, and each direction's ring buffer and integer
@@ -138,18 +160,21 @@ def run_loop(grid, y0, plant, forces, ctrl, chan, log, span, work):
     one call over all of them. ``log`` (C-contiguous) has at least ``n_steps // log_every +
     1`` rows (every logged tick from 0 to ``n_steps`` inclusive: the state at the end of the
     run is the last row when ``n_steps`` is a multiple of ``log_every``); rows that are not
-    reached are left untouched. Returns ``(rows, status,
-    t_fail, y)``: rows written since tick 0, a ``STATUS_*`` code, the time of the failure [s]
-    (NaN if none) and the plant state at ``k_stop`` (the last good one after a failure).
+    reached are left untouched. Returns ``(rows, status, t_fail, y)``: rows written since
+    tick 0, a ``STATUS_*`` code, the time of the failure [s] (NaN if none) and the plant state
+    at ``k_stop`` (the last good one after a failure).
     """
     n_steps, dt, substeps, log_every, max_speed, sing_tol = grid
+    # every array is taken out of its tuple here, once: taken out inside the loop, each would
+    # cost a reference count per tick
     mp, mstate, sp, sstate = ctrl
     rows_ms, ncs_ms, ip_ms, fp_ms, rows_sm, ncs_sm, ip_sm, fp_sm = chan
     op, env = forces
     par = (tuple3(plant[0]), tuple6(plant[1]), tuple3(plant[2]), tuple3(plant[3]),
            tuple6(plant[4]), tuple3(plant[5]), op, env)
-    kin_mt, theta_mt, xhome_mt, kin_st, theta_st, xhome_st = par[0:6]
+    theta_mt, theta_st = par[1], par[4]
     min_, mout, sin_, sout, buf_sm, buf_ms, cs_sm, cs_ms = work
+    am, fm, fs = MASTER_OUT_AM, MASTER_OUT_FM, SLAVE_OUT_FS
     flat = log.reshape(log.size)   # one row is N_COLUMNS consecutive values
     ncol = log.shape[1]
     h = dt / substeps
@@ -159,8 +184,7 @@ def run_loop(grid, y0, plant, forces, ctrl, chan, log, span, work):
     t_alpha, alpha = np.nan, (0.0, 0.0, 0.0)   # the operator's drive, last evaluated at t_alpha
     # kinematics of the state at t_k (later computed right after each step, where the
     # divergence check reuses sin q2)
-    tr_m, jac_m, xm, xdm = arm_task(y[0], y[1], y[2], y[3], y[4], y[5], kin_mt, xhome_mt)
-    tr_s, jac_s, xs, xds = arm_task(y[6], y[7], y[8], y[9], y[10], y[11], kin_st, xhome_st)
+    tr_m, jac_m, xm, xdm, tr_s, jac_s, xs, xds = _measure(y, par)
     # the last span also measures and logs tick n_steps, the state at the end of the run (the
     # commands of its row are those the controllers would apply next), without integrating
     for k in range(span[0], span[1] + (1 if span[1] == n_steps else 0)):
@@ -172,29 +196,27 @@ def run_loop(grid, y0, plant, forces, ctrl, chan, log, span, work):
         fe = environment_force(t, xs, xds, env)
         L_m = mass_factor(theta_mt, tr_m)
         L_s = mass_factor(theta_st, tr_s)
-        # 2. slave -> master through the channel
-        channel_send(k, buf_sm, cs_sm, (xs[0], xs[1], xs[2], fe[0], fe[1], fe[2]), ip_sm,
-                     fp_sm)
-        rd_sm = channel_receive(k, buf_sm, cs_sm, ip_sm, fp_sm)
-        rd_sm = channel_decode(k, buf_sm, rd_sm, cs_sm, ip_sm, fp_sm,
-                               (xm[0], xm[1], xm[2], xdm[0], xdm[1], xdm[2], fh[0], fh[1], fh[2]))
-        # 3. the controllers; the master's estimates are logged before their update
+        # 2. slave -> master through the channel; 3. the controllers, the master's estimates
+        # logged before their update
+        rd_sm = _through_channel(k, buf_sm, cs_sm, (xs[0], xs[1], xs[2], fe[0], fe[1], fe[2]),
+                                 ip_sm, fp_sm, (xm[0], xm[1], xm[2], xdm[0], xdm[1], xdm[2],
+                                                fh[0], fh[1], fh[2]))
         master_inputs_into(min_, xm, xdm, y, fh, buf_sm, rd_sm)
         logging = log_every > 0 and k == next_log
         base = rows * ncol
         if logging:
             log_estimates(flat, base, mstate)
         master_step(t, mstate, min_, mp, dt, mout, tr_m)
-        channel_send(k, buf_ms, cs_ms, (xm[0], xm[1], xm[2], xdm[0], xdm[1], xdm[2],
-                                        mout[3], mout[4], mout[5]), ip_ms, fp_ms)
-        rd_ms = channel_receive(k, buf_ms, cs_ms, ip_ms, fp_ms)
-        rd_ms = channel_decode(k, buf_ms, rd_ms, cs_ms, ip_ms, fp_ms,
-                               (xs[0], xs[1], xs[2], xds[0], xds[1], xds[2], fe[0], fe[1], fe[2]))
+        rd_ms = _through_channel(k, buf_ms, cs_ms, (xm[0], xm[1], xm[2], xdm[0], xdm[1], xdm[2],
+                                                    mout[am], mout[am + 1], mout[am + 2]),
+                                 ip_ms, fp_ms, (xs[0], xs[1], xs[2], xds[0], xds[1], xds[2],
+                                                fe[0], fe[1], fe[2]))
         slave_inputs_into(sin_, xs, xds, y, fe, buf_ms, rd_ms)
         slave_step(t, sstate, sin_, sp, dt, sout, tr_s)
         channel_end_tick(k, buf_sm, ip_sm, buf_ms, ip_ms, flat, base, logging)
-        tau_m = joint_torque(jac_m, (mout[0], mout[1], mout[2]))   # held over the tick
-        tau_s = joint_torque(jac_s, (sout[0], sout[1], sout[2]))
+        # the commands, held over the tick
+        tau_m = joint_torque(jac_m, (mout[fm], mout[fm + 1], mout[fm + 2]))
+        tau_s = joint_torque(jac_s, (sout[fs], sout[fs + 1], sout[fs + 2]))
         # 4. log (state at t_k and the commands applied over the tick)
         if logging:
             log_row(flat, base, t, y, xm, xs, xdm, xds, fh, fe, mout, sout)
@@ -207,9 +229,7 @@ def run_loop(grid, y0, plant, forces, ctrl, chan, log, span, work):
         y_prev = y
         y, t_alpha, alpha = _integrate_tick(y, t, h, substeps, tau_m, tau_s, par, tr_m, L_m,
                                             jac_m, fh, tr_s, L_s, jac_s, fe, t_alpha, alpha)
-        tr_m, jac_m, xm, xdm = arm_task(y[0], y[1], y[2], y[3], y[4], y[5], kin_mt, xhome_mt)
-        tr_s, jac_s, xs, xds = arm_task(y[6], y[7], y[8], y[9], y[10], y[11], kin_st,
-                                        xhome_st)
+        tr_m, jac_m, xm, xdm, tr_s, jac_s, xs, xds = _measure(y, par)
         status = check_measured(y, tr_m[6], tr_s[6], max_speed, sing_tol)
         if status != STATUS_OK:
             return rows, status, (k + 1) * dt, np.array(y_prev)

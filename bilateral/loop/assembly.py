@@ -13,6 +13,7 @@ identify the parts and, for a part defined outside the package, a hash of its so
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import inspect
 import marshal
@@ -65,6 +66,18 @@ def parts_of(scenario, modes: tuple[ModeValues, ModeValues] = ((), ())) -> Parts
                  ENVIRONMENTS.get(scenario.environment.kind), modes)
 
 
+@functools.lru_cache(maxsize=None)
+def _outside_file(py) -> Path | None | bool:
+    """``False`` for a function defined in this package, else the resolved path of its source
+    file (``None`` if it has none). Kept per function: resolving paths is most of the cost of
+    finding an already compiled loop."""
+    source = inspect.getsourcefile(py)
+    path = Path(source).resolve() if source else None
+    if path is not None and _PACKAGE in path.parents:
+        return False
+    return path
+
+
 def _source_tag(*funcs) -> str:
     """Empty for functions of this package (the package's source hash keys the cache folder),
     else a hash of the files that define them and of the functions' own code (so that a part
@@ -73,9 +86,8 @@ def _source_tag(*funcs) -> str:
     outside = False
     for f in funcs:
         py = getattr(f, "py_func", f)
-        source = inspect.getsourcefile(py)
-        path = Path(source).resolve() if source else None
-        if path is not None and _PACKAGE in path.parents:
+        path = _outside_file(py)
+        if path is False:
             continue
         outside = True
         if path is not None and path.is_file():

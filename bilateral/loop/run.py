@@ -36,6 +36,7 @@ from numba import njit, prange
 from ..controllers.layout import (
     MASTER_OUT_AM, MASTER_OUT_FM, N_MASTER_IN, N_MASTER_OUT, N_SLAVE_IN, N_SLAVE_OUT, SLAVE_OUT_FS,
 )
+from ..controllers.vectors import vec3
 from .kernels import log_estimates, log_row, master_inputs_into, slave_inputs_into
 from .planar_plant import (
     arm_task, environment_force, joint_torque, mass_factor, master_qdd_factored,
@@ -174,7 +175,6 @@ def run_loop(grid, y0, plant, forces, ctrl, chan, log, span, work):
            tuple6(plant[4]), tuple3(plant[5]), op, env)
     theta_mt, theta_st = par[1], par[4]
     min_, mout, sin_, sout, buf_sm, buf_ms, cs_sm, cs_ms = work
-    am, fm, fs = MASTER_OUT_AM, MASTER_OUT_FM, SLAVE_OUT_FS
     flat = log.reshape(log.size)   # one row is N_COLUMNS consecutive values
     ncol = log.shape[1]
     h = dt / substeps
@@ -198,25 +198,20 @@ def run_loop(grid, y0, plant, forces, ctrl, chan, log, span, work):
         L_s = mass_factor(theta_st, tr_s)
         # 2. slave -> master through the channel; 3. the controllers, the master's estimates
         # logged before their update
-        rd_sm = _through_channel(k, buf_sm, cs_sm, (xs[0], xs[1], xs[2], fe[0], fe[1], fe[2]),
-                                 ip_sm, fp_sm, (xm[0], xm[1], xm[2], xdm[0], xdm[1], xdm[2],
-                                                fh[0], fh[1], fh[2]))
+        rd_sm = _through_channel(k, buf_sm, cs_sm, xs + fe, ip_sm, fp_sm, xm + xdm + fh)
         master_inputs_into(min_, xm, xdm, y, fh, buf_sm, rd_sm)
         logging = log_every > 0 and k == next_log
         base = rows * ncol
         if logging:
             log_estimates(flat, base, mstate)
         master_step(t, mstate, min_, mp, dt, mout, tr_m)
-        rd_ms = _through_channel(k, buf_ms, cs_ms, (xm[0], xm[1], xm[2], xdm[0], xdm[1], xdm[2],
-                                                    mout[am], mout[am + 1], mout[am + 2]),
-                                 ip_ms, fp_ms, (xs[0], xs[1], xs[2], xds[0], xds[1], xds[2],
-                                                fe[0], fe[1], fe[2]))
+        rd_ms = _through_channel(k, buf_ms, cs_ms, xm + xdm + vec3(mout, MASTER_OUT_AM), ip_ms,
+                                 fp_ms, xs + xds + fe)
         slave_inputs_into(sin_, xs, xds, y, fe, buf_ms, rd_ms)
         slave_step(t, sstate, sin_, sp, dt, sout, tr_s)
         channel_end_tick(k, buf_sm, ip_sm, buf_ms, ip_ms, flat, base, logging)
-        # the commands, held over the tick
-        tau_m = joint_torque(jac_m, (mout[fm], mout[fm + 1], mout[fm + 2]))
-        tau_s = joint_torque(jac_s, (sout[fs], sout[fs + 1], sout[fs + 2]))
+        tau_m = joint_torque(jac_m, vec3(mout, MASTER_OUT_FM))   # held over the tick
+        tau_s = joint_torque(jac_s, vec3(sout, SLAVE_OUT_FS))
         # 4. log (state at t_k and the commands applied over the tick)
         if logging:
             log_row(flat, base, t, y, xm, xs, xdm, xds, fh, fe, mout, sout)

@@ -27,8 +27,10 @@ def as_array(name: str, value, shape: tuple[int, ...]) -> np.ndarray:
     if isinstance(value, (str, bytes, dict)):
         raise ParameterTypeError(f"{name}: expected numbers of shape {shape}, got {_short(value)}")
     try:
-        if any(v is None or isinstance(v, (str, bytes))
-               for v in np.asarray(value, dtype=object).ravel()):
+        # a numeric array holds no None and no text: only other values are scanned
+        if not (isinstance(value, np.ndarray) and value.dtype.kind in "biuf") and any(
+                v is None or isinstance(v, (str, bytes))
+                for v in np.asarray(value, dtype=object).ravel()):
             raise TypeError
         arr = np.array(value, dtype=float)
     except (TypeError, ValueError):
@@ -64,7 +66,9 @@ def as_matrix3(name: str, value, *, spd: bool = False, symmetric: bool = False) 
     else:
         mat = as_array(name, value, (3, 3))
     if spd or symmetric:
-        if not np.allclose(mat, mat.T, rtol=1e-12, atol=1e-12 * max(1.0, np.abs(mat).max())):
+        # np.allclose(mat, mat.T, rtol, atol), written out (finite entries: checked above)
+        atol = 1e-12 * max(1.0, np.abs(mat).max())
+        if not (np.abs(mat - mat.T) <= atol + 1e-12 * np.abs(mat.T)).all():
             raise ParameterError(f"{name}: expected a symmetric matrix, got {_short(mat)}")
         mat = 0.5 * (mat + mat.T)
     if spd:

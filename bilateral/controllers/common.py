@@ -227,6 +227,27 @@ def model_of(p, off_theta, off_kin):
 
 
 @njit(cache=True, inline="always")
+def servo_command_into(mode, target, x, target_d, xd, q, qd, p, offsets, u, f):
+    """A PD servo of an arm at ``x``, ``xd`` [m, m/s] on ``target``, ``target_d``: the task
+    wrench ``u = K_p (target - x) + K_d (target_d - xd) - B xd`` [N, N, N m] into ``u`` and the
+    arm command for it under compensation ``mode`` (:func:`compensated_wrench_into`) into
+    ``f``. ``offsets = (kp, kd, b, M_n_inv, theta, lengths)`` are the packed matrices' and the
+    nominal model's offsets in ``p``; ``b < 0``: no damping term (``u`` without ``- B xd``).
+    The position-position pair (both sides) and the position-force slave share it."""
+    off_kp, off_kd, off_b, off_mni, off_theta, off_kin = offsets
+    e = np.empty(3)
+    ed = np.empty(3)
+    differences_into(target, x, target_d, xd, e, ed)
+    for i in range(3):
+        if off_b >= 0:
+            u[i] = mv(p, off_kp, e, i) + mv(p, off_kd, ed, i) - mv(p, off_b, xd, i)
+        else:
+            u[i] = mv(p, off_kp, e, i) + mv(p, off_kd, ed, i)
+    theta, kin = model_of(p, off_theta, off_kin)
+    compensated_wrench_into(mode, q, qd, xd, u, p, off_mni, theta, kin, f)
+
+
+@njit(cache=True, inline="always")
 def differences_into(a, b, ad, bd, e, ed):
     """``e = a - b`` and ``ed = ad - bd`` (3-vectors): a position and a velocity error."""
     for i in range(3):

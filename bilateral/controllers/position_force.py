@@ -33,8 +33,8 @@ from .registry import (
 )
 from ..validation import as_array, as_matrix3
 from .common import (
-    COMPENSATION_MODE, MODEL_GROUPS, Compensation, compensated_wrench_into, compensation_code,
-    differences_into, master_state_with_model, model_of, model_values, mv, nonnegative_diagonal,
+    COMPENSATION_MODE, MODEL_GROUPS, Compensation, compensation_code, master_state_with_model,
+    model_values, nonnegative_diagonal, servo_command_into,
 )
 from ..modes import UNSET
 from .layout import N_SLAVE_STATE, Layout, with_layouts
@@ -61,6 +61,7 @@ N_MASTER_PARAMS = MASTER_PARAMS.size
 _P = SLAVE_PARAMS.offset
 _KP, _KD, _MNI = _P["kp"], _P["kd"], _P["M_n_inv"]
 _THETA, _KIN = _P["theta"], _P["lengths"]
+_SERVO = (_KP, _KD, -1, _MNI, _THETA, _KIN)   # servo_command_into's offsets: no damping term
 N_SLAVE_PARAMS = SLAVE_PARAMS.size
 
 COMPENSATION = UNSET  # the slave step's mode (COMPENSATION_MODE): unset in the template
@@ -149,15 +150,9 @@ def position_force_slave_step(t, state, inputs, p, dt, out, meas):
         raise ValueError("the position-force slave step is a template: bind its mode "
                          "(PositionForce.modes, bilateral.modes.bind_modes)")
     xs, xds, q, qd, _, xm, xdm, _ = slave_input_views(inputs)
-    e = np.empty(3)
-    ed = np.empty(3)
     u = np.empty(3)
     f = np.empty(3)
-    differences_into(xm, xs, xdm, xds, e, ed)
-    for i in range(3):
-        u[i] = mv(p, _KP, e, i) + mv(p, _KD, ed, i)
-    theta, kin = model_of(p, _THETA, _KIN)
-    compensated_wrench_into(COMPENSATION, q, qd, xds, u, p, _MNI, theta, kin, f)
+    servo_command_into(COMPENSATION, xm, xs, xdm, xds, q, qd, p, _SERVO, u, f)
     write_slave(out, f, ZERO3)
 
 

@@ -39,9 +39,8 @@ from .registry import (
 )
 from ..validation import as_matrix3
 from .common import (
-    COMPENSATION_MODE, MODEL_GROUPS, Compensation, compensated_wrench_into, compensation_code,
-    differences_into, master_state_with_model, model_of, model_values, mv, nonnegative_diagonal,
-    received_derivatives_into,
+    COMPENSATION_MODE, MODEL_GROUPS, Compensation, compensation_code, master_state_with_model,
+    model_values, nonnegative_diagonal, received_derivatives_into, servo_command_into,
 )
 from ..modes import UNSET
 from .layout import N_SLAVE_STATE, Layout, with_layouts
@@ -60,6 +59,7 @@ PARAMS = Layout("position-position parameters, master and slave alike", (
 _P = PARAMS.offset
 _KP, _KD, _B, _MNI = _P["kp"], _P["kd"], _P["b"], _P["M_n_inv"]
 _THETA, _KIN = _P["theta"], _P["lengths"]
+_SERVO = (_KP, _KD, _B, _MNI, _THETA, _KIN)   # the offsets servo_command_into reads
 N_PARAMS = PARAMS.size
 
 COMPENSATION = UNSET  # both steps' mode (COMPENSATION_MODE): unset in the template
@@ -146,18 +146,11 @@ def position_position_master_step(t, state, inputs, p, dt, out, meas):
     x, xd, q, qd, _, xs, _ = master_input_views(inputs)
     vs = np.empty(3)
     acc = np.empty(3)
-    e = np.empty(3)
-    ed = np.empty(3)
     u = np.empty(3)
     f = np.empty(3)
     received_derivatives_into(state, xs, dt, vs, acc)
-    differences_into(xs, x, vs, xd, e, ed)
-    for i in range(3):
-        u[i] = mv(p, _KP, e, i) + mv(p, _KD, ed, i) - mv(p, _B, xd, i)
-    mode = COMPENSATION
-    theta, kin = model_of(p, _THETA, _KIN)
-    compensated_wrench_into(mode, q, qd, xd, u, p, _MNI, theta, kin, f)
-    write_master(out, state, f, mv3(p, _MNI, u) if mode == 2 else ZERO3, x)
+    servo_command_into(COMPENSATION, xs, x, vs, xd, q, qd, p, _SERVO, u, f)
+    write_master(out, state, f, mv3(p, _MNI, u) if COMPENSATION == 2 else ZERO3, x)
 
 
 @njit(cache=True)
@@ -167,15 +160,9 @@ def position_position_slave_step(t, state, inputs, p, dt, out, meas):
         raise ValueError("a position-position step is a template: bind its mode "
                          "(PositionPosition.modes, bilateral.modes.bind_modes)")
     xs, xds, q, qd, _, xm, xdm, _ = slave_input_views(inputs)
-    e = np.empty(3)
-    ed = np.empty(3)
     u = np.empty(3)
     f = np.empty(3)
-    differences_into(xm, xs, xdm, xds, e, ed)
-    for i in range(3):
-        u[i] = mv(p, _KP, e, i) + mv(p, _KD, ed, i) - mv(p, _B, xds, i)
-    theta, kin = model_of(p, _THETA, _KIN)
-    compensated_wrench_into(COMPENSATION, q, qd, xds, u, p, _MNI, theta, kin, f)
+    servo_command_into(COMPENSATION, xm, xs, xdm, xds, q, qd, p, _SERVO, u, f)
     write_slave(out, f, ZERO3)
 
 

@@ -119,7 +119,9 @@ def specialisation_name(parts: Parts) -> str:
 
 
 def _compile(template, name, options, **rebind):
-    key = (name, template, tuple(sorted((k, id(v)) for k, v in rebind.items())))
+    # keyed by the bound kernels themselves, which the key keeps alive: an ``id`` of a freed
+    # object can be taken by another
+    key = (name, template, tuple(sorted(rebind.items(), key=lambda kv: kv[0])))
     func = _CACHE.get(key)
     if func is None:
         func = njit(cache=True, **options)(respecialise(template, name, **rebind))

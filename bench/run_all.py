@@ -24,6 +24,7 @@ ROOT = HERE.parent
 sys.path.insert(0, str(HERE))
 
 import chain_kernels  # noqa: E402
+from page_sections import carry_over  # noqa: E402
 
 
 def machine() -> dict:
@@ -292,6 +293,22 @@ def render(r: dict, command: str) -> str:
       "`forward_dynamics_factored`, `task_regressor_trig`, ...) and cannot raise "
       "(`error_model=\"numpy\"`), so numba prunes the reference counting of their callers' "
       "arrays.")
+    w("- The loop takes every array out of its argument tuples once, before its first tick. "
+      "Taken out of a tuple inside the loop (for example by a per-tick kernel that unpacks the "
+      "controllers' and the channel's tuples), each array costs numba a reference-count "
+      "increment and decrement per tick: a version of the loop that did this for its "
+      "controllers' exchange took 22.0 ms for `paper-fig4`'s 20,000 ticks against 18.4 ms "
+      "(the shortest of 30 runs each, compiled loop alone, alternated three times in one run). "
+      "The channel's send, receive and decode are one inlined kernel per direction "
+      "(`_through_channel`), with the arrays passed as arguments.")
+    w("- A change of the loop's source that should not change its speed is checked by its "
+      "machine code, not by a timing: `PYTHONPATH=TREE python bench/loop_asm.py --out "
+      "TREE.txt` writes the normalised instructions of `paper-fig4`'s compiled loop (symbol "
+      "names and labels dropped), and equal files mean the same instructions whatever the load "
+      "of the minute. The loop with its modes compiled in, its channel kernel and its packets "
+      "built by tuple concatenation gives a file equal to that of the loop before (8,352 "
+      "instruction lines, 426 calls); the version with the per-tick exchange kernel had 8,582 "
+      "lines and 483 calls, the 57 extra calls being the reference counts.")
     w("- Work is done once: the sines and cosines of the measured joint angles serve the "
       "measurement, both controllers (each pair's loop calls its steps directly), RK4 stage 1 "
       "and the singularity check; `alpha_0(t)` is evaluated once per distinct stage time; the "
@@ -334,6 +351,28 @@ def render(r: dict, command: str) -> str:
     w(".venv/bin/python bench/study_executors.py  # a study on threads, processes, Dask")
     w("```")
     w("")
+    w("The sections this command does not measure come from benchmarks of their own, run "
+      "when their part changes; `make bench` keeps them as they are (`bench/page_sections.py`), "
+      "each naming its command:")
+    w("")
+    w("```")
+    w(".venv/bin/python bench/chain_loop.py --ticks 2000 --repeat 3  # the 6-DOF pair's loop")
+    w(".venv/bin/python bench/nd_tick_profile.py  # the 6-DOF tick, piece by piece")
+    w(".venv/bin/python bench/channels.py --baseline DIR   # per-tick cost of each channel model")
+    w(".venv/bin/python bench/tdpa.py --markdown           # per-tick cost of the tdpa channel")
+    w(".venv/bin/python bench/contact_speed.py  # contact environments")
+    w(".venv/bin/python bench/world_tick.py     # the slave in a MuJoCo world")
+    w("```")
+    w("")
+    w("Checks of a change across two source trees (not timings of one):")
+    w("")
+    w("```")
+    w(".venv/bin/python bench/trace_hashes.py     # hashes of the planar loop's traces (diff two trees)")
+    w(".venv/bin/python bench/nd_trace_hashes.py  # hashes of the chain loop's traces (diff two trees)")
+    w(".venv/bin/python bench/loop_asm.py --out F # the paper loop's machine code (diff two trees)")
+    w(".venv/bin/python bench/ab_speed.py --a A --b B  # two trees timed alternately")
+    w("```")
+    w("")
     return "\n".join(lines)
 
 
@@ -374,6 +413,9 @@ def main(argv=None) -> int:
     res["machine"]["bench_wall_s"] = time.perf_counter() - t0
     command = "python bench/run_all.py --out " + args.out + (" --quick" if args.quick else "")
     text = render(res, command)
+    out = Path(args.out)
+    if out.is_file():   # the sections other benchmarks measure are kept (page_sections.py)
+        text = carry_over(out.read_text(encoding="utf-8"), text)
     Path(args.out).parent.mkdir(parents=True, exist_ok=True)
     Path(args.out).write_text(text + "\n", encoding="utf-8")
     if args.json:

@@ -74,8 +74,9 @@ def main(argv=None) -> int:
     timers = {}
     for name, sc in scenarios.items():
         env = ENVIRONMENTS.get(sc.environment.kind)
-        p = pack_scenario(sc).env_params
-        timers[name] = (_kernel_timer(env.force), p)
+        run = pack_scenario(sc)
+        p = run.env_params
+        timers[name] = (_kernel_timer(env.kernels(run.part_modes[1])[0]), p)
         timers[name][0](10, p)
     n_calls = 1_000_000
     for _ in range(args.repeat):

@@ -95,8 +95,8 @@ class _Group:
     """The runs of one combination of parts, stacked for the batch kernel, advanced span by
     span; logs into one buffer of its own (copied back unless the group is the whole batch)."""
 
-    def __init__(self, parts: tuple[str, str, str, str, tuple], runs: list[PackedRun], log, starts,
-                 ends, whole: bool):
+    def __init__(self, parts: tuple[str, str, str, str, tuple, tuple], runs: list[PackedRun],
+                 log, starts, ends, whole: bool):
         n = len(runs)
         self.runs, self.starts, self.ends, self.whole = runs, starts, ends, whole
         self.n_steps = _stack(runs, "n_steps", np.int64)
@@ -122,7 +122,7 @@ class _Group:
         self.parts = parts
         self.kernel = compiled_batch(Parts(CONTROLLER_PAIRS.get(parts[0]), channel_named(parts[1]),
                                            OPERATORS.get(parts[2]), ENVIRONMENTS.get(parts[3]),
-                                           parts[4]))
+                                           parts[4], parts[5]))
         self.fixed = (grid, plant, (op, op_len, env, env_len), mp, mp_len, mstate, sp, sp_len,
                       sstate, chan)
         self.work = _stack_work(runs)
@@ -217,7 +217,8 @@ def simulate_batch(scenarios: Iterable, workers: int | None = None, *,
     y_last = np.empty((n, runs[0].y0.shape[0]))
     groups = {}
     for i, r in enumerate(runs):  # one compiled kernel per combination of parts and modes
-        groups.setdefault((r.pair, r.channel, r.operator, r.environment, r.modes), []).append(i)
+        groups.setdefault((r.pair, r.channel, r.operator, r.environment, r.modes,
+                           r.part_modes), []).append(i)
     built = [(np.asarray(members, dtype=np.int64),
               _Group(parts, [runs[i] for i in members], log, log_start[members],
                      log_start[np.asarray(members) + 1], len(members) == n))

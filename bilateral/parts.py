@@ -50,6 +50,12 @@ def _pair_lines(pair) -> list[str]:
     return lines
 
 
+def _mode_lines(part) -> list[str]:
+    """An operator's or environment's modes (none for a robot)."""
+    modes = [f"{m.key} ({'|'.join(m.choices)})" for m in getattr(part, "modes", ())]
+    return [f"modes (compiled in, docs/modes.md): {', '.join(modes)}"] if modes else []
+
+
 def parts_text() -> str:
     """Every registered part: its name, one line, the scenario keys that configure it, where
     it is documented and, for a plug-in, the module that registered it."""
@@ -60,7 +66,8 @@ def parts_text() -> str:
         for part in registry:
             lines.append(f"  {part.name:18s} {part.summary}")
             details = (_pair_lines(part) if kind == "controller pairs"
-                       else [f"[{table}]: {_keys(part.spec) or '(no keys of its own)'}"])
+                       else [f"[{table}]: {_keys(part.spec) or '(no keys of its own)'}",
+                             *_mode_lines(part)])
             if kind == "controller pairs" and part.name in ND_PAIRS:
                 details.append("chain arms: any task dimension (docs/chain-loop.md)")
             if kind == "robots":

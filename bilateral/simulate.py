@@ -14,7 +14,7 @@ from .interrupts import catch_interrupt
 from .interaction import ENVIRONMENTS, OPERATORS
 from .interaction.registry import built_params
 from .loop import STATUS_MESSAGES, STATUS_OK
-from .loop.assembly import loop_for
+from .loop.assembly import loop_for, part_modes_of
 from .mapping.channel import channel_of as mapped_channel_of, setup_of as mapping_setup
 from .loop.spans import STATUS_INTERRUPTED, run_in_spans
 from .plants import Arms, build_arm, build_interaction, initial_joint_state
@@ -35,8 +35,9 @@ class PackedRun(NamedTuple):
     Built by :func:`pack_scenario`; the single run and the batch path
     (:func:`bilateral.simulate_batch`) both start from it, so they feed the loop the same
     numbers (the log is allocated by the caller). ``modes`` are the controller pair's
-    (:attr:`~bilateral.controllers.registry.BuiltControllers.modes`): they select the
-    compiled loop, not an argument of it.
+    (:attr:`~bilateral.controllers.registry.BuiltControllers.modes`), ``part_modes`` the
+    operator's and environment's (:func:`~bilateral.loop.assembly.part_modes_of`): they select
+    the compiled loop, not an argument of it.
     """
 
     pair: str
@@ -63,6 +64,7 @@ class PackedRun(NamedTuple):
     slave_state0: np.ndarray
     chan: ChannelSetup
     modes: tuple = ((), ())
+    part_modes: tuple = ((), ())
 
     @property
     def n_rows(self) -> int:
@@ -112,7 +114,7 @@ def pack_scenario(scenario: Scenario) -> PackedRun:
         master_params=ctrl.master_params, master_state0=ctrl.master_state0,
         slave_params=ctrl.slave_params, slave_state0=ctrl.slave_state0,
         chan=mapping_setup(scenario, build_channel(scenario.channel, sim, seed=scenario.seed),
-                           3), modes=ctrl.modes)
+                           3), modes=ctrl.modes, part_modes=part_modes_of(scenario))
 
 
 def make_trace(scenario: Scenario, log: np.ndarray, rows: int, status: int, t_fail: float,

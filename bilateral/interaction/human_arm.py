@@ -21,7 +21,9 @@ hand's). The intended motion is either
   coordinates from home [s, m, m, rad]), interpolated linearly, its velocity and acceleration
   by central differences at the samples, interpolated the same way; held after its last row.
 
-Parameters are packed as :data:`PARAMS` followed by the motion's table.
+Parameters are packed as :data:`PARAMS` followed by the motion's table. Which motion it is, is
+the operator's mode ``MOTION`` (:data:`MOTION_MODE`: ``reaches``, ``path``), compiled into its
+drive (:mod:`bilateral.modes`), never packed: each motion is its own specialisation of the loop.
 """
 
 from __future__ import annotations
@@ -34,6 +36,7 @@ from numba import njit
 from pydantic import field_validator
 
 from ..layouts import offsets
+from ..modes import UNSET, Mode
 from ..specs import VectorOrScalar, nonnegative3, vec3_or_scalar
 from .csv_table import read_table
 from .registry import Operator, OperatorSpec, register_operator
@@ -42,14 +45,19 @@ PARAMS = (
     ("stiffness", 3, "K_h per axis [N/m, N/m, N m/rad]"),
     ("damping", 3, "B_h per axis [N s/m, N s/m, N m s/rad]"),
     ("mass", 3, "M_h per axis [kg, kg, kg m^2]"),
-    ("mode", 1, "0: minimum-jerk reaches, 1: recorded path"),
     ("count", 1, "reaches: targets; path: samples"),
     ("reach_time", 1, "duration of one reach [s]"),
     ("dwell", 1, "hold after each reach [s]"),
 )
 _P, N_PARAMS = offsets(PARAMS)
 P_K, P_B, P_M = _P["stiffness"], _P["damping"], _P["mass"]
-P_MODE, P_COUNT, P_T, P_DWELL = _P["mode"], _P["count"], _P["reach_time"], _P["dwell"]
+P_COUNT, P_T, P_DWELL = _P["count"], _P["reach_time"], _P["dwell"]
+
+MOTION_MODE = Mode("MOTION", "operator.path", ("reaches", "path"),
+                   "the intended motion: minimum-jerk reaches through the targets (no path), "
+                   "or the recorded path")
+MOTION = UNSET
+"""The drive's mode (a template's value; :meth:`Operator.kernels` binds it)."""
 
 
 class HumanArmSpec(OperatorSpec):
@@ -129,13 +137,19 @@ def build_human_arm(scenario) -> np.ndarray:
         t, x = rows[:, 0], rows[:, 1:4]
         v = _derivatives(t, x)
         a = _derivatives(t, v)
-        head[P_MODE], head[P_COUNT] = 1.0, len(t)
+        head[P_COUNT] = len(t)
         return np.concatenate([head, t, x.ravel(), v.ravel(), a.ravel()])
     targets = np.zeros((len(o.targets), 3))
     for i, tg in enumerate(o.targets):
         targets[i, :len(tg)] = tg
-    head[P_MODE], head[P_COUNT] = 0.0, len(targets)
+    head[P_COUNT] = len(targets)
     return np.concatenate([head, targets.ravel()])
+
+
+def human_arm_modes(scenario) -> dict[str, int]:
+    """The operator's mode: ``MOTION`` 1 (path) when ``operator.path`` is given, else 0."""
+    return {MOTION_MODE.name: MOTION_MODE.choices.index("path" if scenario.operator.path
+                                                        else "reaches")}
 
 
 @njit(cache=True, inline="always")
@@ -150,25 +164,32 @@ def _min_jerk(a, b, s, T):
 
 
 @njit(cache=True)
-def intended(t, p):
-    """``(x_d, xd_d, xdd_d)`` at time ``t``, each a 3-tuple."""
+def reach_motion(t, p):
+    """``(x_d, xd_d, xdd_d)`` of the minimum-jerk reaches at time ``t`` [s], each a 3-tuple
+    [m, m, rad] (and their rates)."""
     n = int(p[P_COUNT])
     o = N_PARAMS
-    if p[P_MODE] == 0.0:
-        T, D = p[P_T], p[P_DWELL]
-        k = int(t // (T + D)) if t > 0.0 else 0
-        if k >= n:
-            last = o + 3 * (n - 1)
-            return ((p[last], p[last + 1], p[last + 2]), (0.0, 0.0, 0.0), (0.0, 0.0, 0.0))
-        s = min(1.0, max(0.0, (t - k * (T + D)) / T))
-        b = o + 3 * k
-        a0 = p[b - 3] if k > 0 else 0.0
-        a1 = p[b - 2] if k > 0 else 0.0
-        a2 = p[b - 1] if k > 0 else 0.0
-        x0, v0, c0 = _min_jerk(a0, p[b], s, T)
-        x1, v1, c1 = _min_jerk(a1, p[b + 1], s, T)
-        x2, v2, c2 = _min_jerk(a2, p[b + 2], s, T)
-        return (x0, x1, x2), (v0, v1, v2), (c0, c1, c2)
+    T, D = p[P_T], p[P_DWELL]
+    k = int(t // (T + D)) if t > 0.0 else 0
+    if k >= n:
+        last = o + 3 * (n - 1)
+        return ((p[last], p[last + 1], p[last + 2]), (0.0, 0.0, 0.0), (0.0, 0.0, 0.0))
+    s = min(1.0, max(0.0, (t - k * (T + D)) / T))
+    b = o + 3 * k
+    a0 = p[b - 3] if k > 0 else 0.0
+    a1 = p[b - 2] if k > 0 else 0.0
+    a2 = p[b - 1] if k > 0 else 0.0
+    x0, v0, c0 = _min_jerk(a0, p[b], s, T)
+    x1, v1, c1 = _min_jerk(a1, p[b + 1], s, T)
+    x2, v2, c2 = _min_jerk(a2, p[b + 2], s, T)
+    return (x0, x1, x2), (v0, v1, v2), (c0, c1, c2)
+
+
+@njit(cache=True)
+def recorded_motion(t, p):
+    """``(x_d, xd_d, xdd_d)`` of the recorded path at time ``t`` [s], each a 3-tuple."""
+    n = int(p[P_COUNT])
+    o = N_PARAMS
     ts = p[o:o + n]
     xs, vs, acs = o + n, o + 4 * n, o + 7 * n
     if t <= ts[0] or t >= ts[n - 1]:
@@ -189,10 +210,22 @@ def intended(t, p):
              p[acs + j + 2] + w * (p[acs + k + 2] - p[acs + j + 2])))
 
 
+def intended(t: float, p: np.ndarray, motion: int) -> tuple:
+    """``(x_d, xd_d, xdd_d)`` at time ``t`` [s] of the packed parameters ``p`` whose motion has
+    the code ``motion`` (:data:`MOTION_MODE`; :func:`human_arm_modes`), each a 3-tuple."""
+    return (recorded_motion if motion == 1 else reach_motion)(t, p)
+
+
 @njit(cache=True, inline="always")
 def human_arm_drive(t, p):
-    """``u(t) = M_h xdd_d + B_h xd_d + K_h x_d`` [N, N, N m]."""
-    x, v, a = intended(t, p)
+    """``u(t) = M_h xdd_d + B_h xd_d + K_h x_d`` [N, N, N m] of the motion ``MOTION``."""
+    if MOTION == UNSET:
+        raise ValueError("human_arm_drive is a template: bind its mode MOTION "
+                         "(bilateral.interaction.Operator.kernels)")
+    if MOTION == 0:
+        x, v, a = reach_motion(t, p)
+    else:
+        x, v, a = recorded_motion(t, p)
     return (p[P_M] * a[0] + p[P_B] * v[0] + p[P_K] * x[0],
             p[P_M + 1] * a[1] + p[P_B + 1] * v[1] + p[P_K + 1] * x[1],
             p[P_M + 2] * a[2] + p[P_B + 2] * v[2] + p[P_K + 2] * x[2])
@@ -210,4 +243,4 @@ HUMAN_ARM = register_operator(Operator(
     name="human-arm", summary="a human arm's impedance (mass, damping, stiffness) tracking "
                               "minimum-jerk reaches or a recorded path",
     spec=HumanArmSpec, build=build_human_arm, drive=human_arm_drive, force=human_arm_force,
-    docs="docs/operators.md", module=__name__))
+    docs="docs/operators.md", module=__name__, modes=(MOTION_MODE,), modes_of=human_arm_modes))

@@ -4,8 +4,9 @@
 pair's steps, a channel's kernels and an operator's and environment's force kernels bound in
 (see :mod:`bilateral._specialise`): the plant kernels that evaluate the forces at every RK4
 stage are specialised first, then the tick's integration, then the loop. :func:`compiled_batch`
-is the batch kernel calling that loop. A pair's steps are bound to the scenario's modes first
-(:mod:`bilateral.modes`), so each combination of modes is a specialisation too. Everything is built on first use and kept for the
+is the batch kernel calling that loop. A pair's steps, and the operator's and environment's
+kernels, are bound to the scenario's modes first (:mod:`bilateral.modes`), so each
+combination of modes is a specialisation too. Everything is built on first use and kept for the
 process; numba's disk cache keeps the machine code between processes, under names that
 identify the parts and, for a part defined outside the package, a hash of its source file
 (numba's cache checks only the file that defines a function).
@@ -27,6 +28,7 @@ from ..modes import ModeValues, mode_tag
 from ..channels import CHANNELS
 from ..controllers import CONTROLLER_PAIRS
 from ..interaction import ENVIRONMENTS, OPERATORS
+from ..interaction.registry import built_modes
 from . import planar_plant as _plant
 from . import run as _run
 
@@ -35,15 +37,18 @@ _CACHE: dict = {}
 
 
 class Parts(NamedTuple):
-    """The registry records one loop is compiled for, and the modes of the pair's steps
+    """The registry records one loop is compiled for, the modes of the pair's steps
     (``(master modes, slave modes)``, canonical :data:`~bilateral.modes.ModeValues`, as
-    :func:`~bilateral.controllers.registry.check_built` returns them)."""
+    :func:`~bilateral.controllers.registry.check_built` returns them) and those of the
+    operator's and environment's kernels (``(operator modes, environment modes)``, as
+    :func:`~bilateral.interaction.registry.built_modes` returns them)."""
 
     pair: object
     channel: object
     operator: object
     environment: object
     modes: tuple[ModeValues, ModeValues] = ((), ())
+    part_modes: tuple[ModeValues, ModeValues] = ((), ())
 
     def kernels(self) -> tuple:
         """Every compiled function the parts contribute (their identity keys the loop)."""
@@ -57,12 +62,21 @@ class Parts(NamedTuple):
 def parts_of(scenario, modes: tuple[ModeValues, ModeValues] = ((), ())) -> Parts:
     """The registered parts a validated scenario names (its channel composed with its
     ``[mapping]``), with the pair's ``modes`` (those of its built controllers,
-    :attr:`~bilateral.controllers.registry.BuiltControllers.modes`)."""
+    :attr:`~bilateral.controllers.registry.BuiltControllers.modes`) and the operator's and
+    environment's modes for the scenario (:func:`part_modes_of`)."""
     from ..mapping.channel import channel_of  # the channel, composed with [mapping]
 
-    return Parts(CONTROLLER_PAIRS.get(scenario.controllers.kind), channel_of(scenario),
-                 OPERATORS.get(scenario.operator.kind),
-                 ENVIRONMENTS.get(scenario.environment.kind), modes)
+    op = OPERATORS.get(scenario.operator.kind)
+    env = ENVIRONMENTS.get(scenario.environment.kind)
+    return Parts(CONTROLLER_PAIRS.get(scenario.controllers.kind), channel_of(scenario), op, env,
+                 modes, part_modes_of(scenario))
+
+
+def part_modes_of(scenario) -> tuple[ModeValues, ModeValues]:
+    """``(operator modes, environment modes)`` of a validated scenario
+    (:func:`~bilateral.interaction.registry.built_modes`)."""
+    return (built_modes(OPERATORS.get(scenario.operator.kind), scenario),
+            built_modes(ENVIRONMENTS.get(scenario.environment.kind), scenario))
 
 
 def _source_tag(*funcs) -> str:
@@ -95,9 +109,16 @@ def _tag(*records_and_funcs) -> str:
 
 def _modes_tag(parts: Parts) -> str:
     """``__m_<master modes>__s_<slave modes>`` (:func:`~bilateral.modes.mode_tag`), empty
-    without modes."""
+    without modes, then the operator's and environment's (:func:`part_modes_tag`)."""
     m, s = parts.modes
-    return f"__m_{mode_tag(m)}__s_{mode_tag(s)}" if m or s else ""
+    return (f"__m_{mode_tag(m)}__s_{mode_tag(s)}" if m or s else "") + part_modes_tag(
+        *parts.part_modes)
+
+
+def part_modes_tag(operator_modes: ModeValues, environment_modes: ModeValues) -> str:
+    """``__o_<operator modes>`` and ``__e_<environment modes>``, each empty without modes."""
+    return ((f"__o_{mode_tag(operator_modes)}" if operator_modes else "")
+            + (f"__e_{mode_tag(environment_modes)}" if environment_modes else ""))
 
 
 def specialisation_name(parts: Parts) -> str:
@@ -115,24 +136,30 @@ def _compile(template, name, options, **rebind):
     return func
 
 
-def _plant_kernels(operator, environment) -> dict:
-    """The plant kernels of one operator and environment: stage accelerations (inlined into
-    the RK4 step), the RK4 step, the plant's derivative and the drive's cache."""
-    tag = f"{_tag(operator, environment)}{_source_tag(operator.drive, operator.force, environment.force)}"
-    forces = {"operator_force": operator.force, "environment_force": environment.force}
+def _plant_kernels(operator, environment, part_modes=((), ())) -> dict:
+    """The plant kernels of one operator and environment, their kernels bound to
+    ``part_modes`` (``(operator modes, environment modes)``): stage accelerations (inlined
+    into the RK4 step), the RK4 step, the plant's derivative and the drive's cache; and the
+    bound kernels."""
+    tag = (f"{_tag(operator, environment)}{part_modes_tag(*part_modes)}"
+           f"{_source_tag(operator.drive, operator.force, environment.force)}")
+    drive, op_force = operator.kernels(part_modes[0])
+    (env_force,) = environment.kernels(part_modes[1])
+    forces = {"operator_force": op_force, "environment_force": env_force}
     stage = _compile(_plant._stage_qdd, f"_stage_qdd__{tag}", {"inline": "always"}, **forces)
     rk4 = _compile(_plant.rk4_step, f"rk4_step__{tag}", {"inline": "always"}, _stage_qdd=stage)
     rhs = _compile(_plant.plant_rhs, f"plant_rhs__{tag}", {}, **forces)
     alpha_at = _compile(_run._alpha_at, f"_alpha_at__{tag}", {"inline": "always"},
-                        operator_drive=operator.drive)
+                        operator_drive=drive)
     integrate = _compile(_run._integrate_tick, f"_integrate_tick__{tag}", {"inline": "always"},
                          rk4_step=rk4, plant_rhs=rhs, _alpha_at=alpha_at)
-    return {"rhs": rhs, "alpha_at": alpha_at, "integrate": integrate, "tag": tag}
+    return {"rhs": rhs, "alpha_at": alpha_at, "integrate": integrate, "tag": tag,
+            "drive": drive, **forces}
 
 
 def compiled_loop(parts: Parts):
     """:func:`~bilateral.loop.run.run_loop` compiled for ``parts``."""
-    k = _plant_kernels(parts.operator, parts.environment)
+    k = _plant_kernels(parts.operator, parts.environment, parts.part_modes)
     master_step, slave_step = parts.pair.steps(parts.modes)
     name = specialisation_name(parts)
     control = _compile(_run._control_tick, name.replace("run_loop__", "_control_tick__", 1),
@@ -141,8 +168,8 @@ def compiled_loop(parts: Parts):
                        channel_decode=parts.channel.decoder)
     return _compile(_run.run_loop, name, {}, _control_tick=control,
                     channel_end_tick=parts.channel.finisher,
-                    operator_force=parts.operator.force,
-                    environment_force=parts.environment.force,
+                    operator_force=k["operator_force"],
+                    environment_force=k["environment_force"],
                     _alpha_at=k["alpha_at"], _integrate_tick=k["integrate"])
 
 
@@ -152,12 +179,13 @@ def compiled_batch(parts: Parts):
     return _compile(_run.run_batch, name, {"parallel": True}, run_loop=compiled_loop(parts))
 
 
-def compiled_plant_rhs(operator, environment):
+def compiled_plant_rhs(operator, environment, part_modes=((), ())):
     """:func:`~bilateral.loop.planar_plant.plant_rhs_into` compiled for an operator and an
-    environment (registry records)."""
-    k = _plant_kernels(operator, environment)
+    environment (registry records) and their modes (``(operator modes, environment
+    modes)``)."""
+    k = _plant_kernels(operator, environment, part_modes)
     return _compile(_plant.plant_rhs_into, f"plant_rhs_into__{k['tag']}", {},
-                    plant_rhs=k["rhs"], operator_drive=operator.drive)
+                    plant_rhs=k["rhs"], operator_drive=k["drive"])
 
 
 def loop_for(scenario, modes: tuple[ModeValues, ModeValues]):

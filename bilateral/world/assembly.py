@@ -20,10 +20,10 @@ def compiled_world_tick(run):
     pair, channel, dims, built = run.pair, run.channel, run.dims, run.built
     tag = dims.tag
     master, slave = _nd.pair_steps(pair, dims, built)
-    op_rec, op_native, _ = run.force_parts["operator"]
-    op = _nd._force_kernel("operator", op_rec, op_native)
+    op_rec, op_native, _, op_modes = run.force_parts["operator"]
+    op = _nd._force_kernel("operator", op_rec, op_native, op_modes)
     k = _nd.loop_constants(dims)
-    op_tag = f"{_ident(op_rec.name)}{'_nd' if op_native else ''}"
+    op_tag = _nd.force_tag("operator", op_rec, op_native, op_modes)
     arm_qdd = _nd._compile(_nd_run._arm_qdd, "_arm_qdd_nd")
     deriv = _nd._compile(_tick.master_deriv, f"master_deriv__{op_tag}__{tag}", **k,
                          nd_operator_force=op, _arm_qdd=arm_qdd)

@@ -24,15 +24,15 @@ def test_a_reach_is_the_minimum_jerk_profile():
     p = _params(REACH)
     for t in np.linspace(0.0, 1.0, 11):
         s = t
-        x, v, a = intended(t, p)
+        x, v, a = intended(t, p, 0)
         assert x[0] == pytest.approx(0.05 * (10 * s**3 - 15 * s**4 + 6 * s**5), abs=1e-15)
         assert v[0] == pytest.approx(0.05 * 30 * s**2 * (1 - s) ** 2, abs=1e-15)
         assert a[0] == pytest.approx(0.05 * 60 * s * (1 - s) * (1 - 2 * s), abs=1e-14)
         assert x[1] == 0.0 and v[1] == 0.0
     # held during the dwell, back home in the next reach, held after the last
-    assert intended(1.3, p)[0][0] == 0.05 and intended(1.3, p)[1][0] == 0.0
-    assert intended(2.0, p)[0][0] == pytest.approx(0.025)
-    assert intended(9.0, p)[0] == (0.0, 0.0, 0.0)
+    assert intended(1.3, p, 0)[0][0] == 0.05 and intended(1.3, p, 0)[1][0] == 0.0
+    assert intended(2.0, p, 0)[0][0] == pytest.approx(0.025)
+    assert intended(9.0, p, 0)[0] == (0.0, 0.0, 0.0)
 
 
 def test_it_follows_its_intended_motion_in_free_space():
@@ -46,7 +46,7 @@ def test_it_follows_its_intended_motion_in_free_space():
     tr = bilateral.simulate(bilateral.load_scenario(
         "contact-wall", {**FREE, "operator": REACH, "simulation.duration": 3.0}))
     p = build_human_arm(tr.scenario)
-    xd = np.array([intended(t, p)[0] for t in tr.t])
+    xd = np.array([intended(t, p, 0)[0] for t in tr.t])
     e = np.abs(tr.xm[:, :2] - xd[:, :2])
     assert e.max() < 4e-3 and e.max() > 2e-3          # the stated lag, not zero
     settled = (tr.t > 1.4) & (tr.t < 1.5) | (tr.t > 2.9)
@@ -70,17 +70,19 @@ def test_it_feels_the_wall_in_contact():
 def test_a_recorded_path_is_interpolated_and_tracked(tmp_path):
     t = np.linspace(0.0, 2.5, 251)
     p_reach = _params(REACH)
-    x = np.array([intended(s, p_reach)[0] for s in t])
+    x = np.array([intended(s, p_reach, 0)[0] for s in t])
     csv = tmp_path / "path.csv"
     csv.write_text("t,x,y,phi\n" + "\n".join(f"{a:.6f},{b:.9f},{c:.9f},{d:.9f}"
                                              for a, (b, c, d) in zip(t, x)) + "\n")
     p = _params({"kind": "human-arm", "path": str(csv)})
     for s in (0.25, 0.5, 1.7):
+        path, reach = intended(s, p, 1), intended(s, p_reach, 0)
         # linear interpolation of a 10 ms sampling: error <= h^2 max|x''| / 8 = 7e-6 m
-        assert intended(s, p)[0][0] == pytest.approx(intended(s, p_reach)[0][0], abs=1e-5)
+        assert path[0][0] == pytest.approx(reach[0][0], abs=1e-5)
         # central differences: error O(h^2 x''') ~ 1e-4 m/s
-        assert intended(s, p)[1][0] == pytest.approx(intended(s, p_reach)[1][0], abs=5e-4)
-    assert intended(9.0, p)[0][0] == pytest.approx(x[-1, 0]) and intended(9.0, p)[1][0] == 0.0
+        assert path[1][0] == pytest.approx(reach[1][0], abs=5e-4)
+    held = intended(9.0, p, 1)
+    assert held[0][0] == pytest.approx(x[-1, 0]) and held[1][0] == 0.0
     tr = bilateral.simulate(bilateral.load_scenario(
         "contact-wall", {**FREE, "operator": {"kind": "human-arm", "path": str(csv)},
                          "simulation.duration": 2.5}))

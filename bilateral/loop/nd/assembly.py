@@ -24,7 +24,7 @@ from ...robots.chain.jit import KERNEL_OPTIONS
 from ...trace_layout_nd import column_offsets
 from ...channels.registry import no_decode
 from ...mapping.channel import is_mapped
-from ..assembly import _ident, _source_tag
+from ..assembly import _ident, _source_tag, part_modes_tag
 from . import forces as _forces
 from . import run as _run
 
@@ -133,15 +133,26 @@ def pair_steps(pair, dims: Dims, built) -> tuple:
     return tuple(out)
 
 
-def _force_kernel(kind: str, record, native):
+def _force_kernel(kind: str, record, native, modes=()):
+    """The loop's kernel of an operator or environment (``kind``): ``native`` if given, else
+    the record's 3-vector kernels bound to ``modes`` and wrapped."""
     if native is not None:
         return native
-    tag = f"{_ident(record.name)}{_source_tag(*_kernels_of(kind, record))}"
+    tag = f"{force_tag(kind, record, native, modes)}{_source_tag(*_kernels_of(kind, record))}"
     if kind == "operator":
+        drive, force = record.kernels(modes)
         return _compile(_forces.adapted_operator_force, f"adapted_operator_force__{tag}",
-                        operator_drive=record.drive, operator_force=record.force)
+                        operator_drive=drive, operator_force=force)
+    (force,) = record.kernels(modes)
     return _compile(_forces.adapted_environment_force, f"adapted_environment_force__{tag}",
-                    environment_force=record.force)
+                    environment_force=force)
+
+
+def force_tag(kind: str, record, native, modes=()) -> str:
+    """The name of an operator's or environment's kernel in the loop's names: the record's,
+    ``_nd`` for a native kernel, and its modes (``__o_...``, ``__e_...``)."""
+    own = part_modes_tag(modes, ()) if kind == "operator" else part_modes_tag((), modes)
+    return f"{_ident(record.name)}{'_nd' if native is not None else ''}{own}"
 
 
 def _kernels_of(kind, record):
@@ -171,13 +182,13 @@ def compiled_nd_loop(pair, channel, force_parts, dims: Dims, built):
     :class:`~bilateral.controllers.nd.NdBuilt`)."""
     tag = dims.tag
     master, slave = pair_steps(pair, dims, built)
-    (op_rec, op_native, _), (env_rec, env_native, _) = (force_parts["operator"],
-                                                        force_parts["environment"])
-    op = _force_kernel("operator", op_rec, op_native)
-    env = _force_kernel("environment", env_rec, env_native)
+    (op_rec, op_native, _, op_modes), (env_rec, env_native, _, env_modes) = (
+        force_parts["operator"], force_parts["environment"])
+    op = _force_kernel("operator", op_rec, op_native, op_modes)
+    env = _force_kernel("environment", env_rec, env_native, env_modes)
     k = loop_constants(dims)
-    forces_tag = (f"{_ident(op_rec.name)}{'_nd' if op_native else ''}__"
-                  f"{_ident(env_rec.name)}{'_nd' if env_native else ''}")
+    forces_tag = (f"{force_tag('operator', op_rec, op_native, op_modes)}__"
+                  f"{force_tag('environment', env_rec, env_native, env_modes)}")
     arm_qdd = _compile(_run._arm_qdd, "_arm_qdd_nd")
     deriv = _compile(_run.plant_deriv, f"plant_deriv__{forces_tag}__{tag}", **k,
                      nd_operator_force=op, nd_environment_force=env, _arm_qdd=arm_qdd)

@@ -19,7 +19,7 @@ from ...robots.chain.jit import kernel
 from ...controllers.nd.values import task_matrix, task_vector
 from ...errors import ParameterError
 from ...interaction import ENVIRONMENTS, OPERATORS
-from ...interaction.registry import built_params
+from ...interaction.registry import built_modes, built_params
 
 # ------------------------------------------------------------------ the paper's, any d
 # operator: [alpha_m, lambda (d x d), amplitude (d), frequency (d), phase (d), bias (d)]
@@ -89,8 +89,9 @@ operator_drive = operator_force = environment_force = None  # bound per part
 
 def nd_force_parts(scenario, d: int) -> dict:
     """How the loop evaluates the scenario's operator and environment on a task of ``d``
-    dimensions: ``{"operator": (record, kernel or None, params), "environment": ...}``; a
-    kernel of ``None`` means the record's 3-vector kernels, wrapped.
+    dimensions: ``{"operator": (record, kernel or None, params, modes), "environment": ...}``;
+    a kernel of ``None`` means the record's 3-vector kernels, wrapped, with its ``modes``
+    (:func:`~bilateral.interaction.registry.built_modes`) bound.
 
     Raises
     ------
@@ -105,9 +106,10 @@ def nd_force_parts(scenario, d: int) -> dict:
              paper_environment_params)):
         record = registry.get(getattr(scenario, key).kind)
         if d == 3:
-            out[key] = (record, None, built_params(record, scenario))
+            out[key] = (record, None, built_params(record, scenario),
+                        built_modes(record, scenario))
         elif record.name == "paper":
-            out[key] = (record, native, params(scenario, d))
+            out[key] = (record, native, params(scenario, d), ())
         else:
             raise ParameterError(
                 f"{key}.kind: {record.name!r} acts on 3-vectors and the arms' task has {d} "

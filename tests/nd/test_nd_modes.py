@@ -10,6 +10,7 @@ import pytest
 import bilateral
 from bilateral.compare import with_controller
 from bilateral.controllers.nd import ND_PAIRS, NdBuilt, NdControllerPair, register_nd_pair
+from bilateral.controllers.nd import position_force as nd_pf
 from bilateral.controllers.nd import position_position as nd_pp
 from bilateral.controllers.nd import proposed as nd_proposed
 from bilateral.controllers.nd.registry import check_nd_built
@@ -36,7 +37,10 @@ def _puma(**overrides):
     (lambda: with_controller(_puma(), "position-position", overrides={
         "controllers.position_position.compensation": "coriolis"}),
      (("COMPENSATION", 1),), (("COMPENSATION", 1),)),
-    (lambda: with_controller(_puma(), "position-force"), (), (("COMPENSATION", 2),)),
+    (lambda: with_controller(_puma(), "position-force"), (("GRAVITY", 0),),
+     (("COMPENSATION", 2),)),
+    (lambda: with_controller(_puma(**{"master.gravity": True}), "position-force"),
+     (("GRAVITY", 1),), (("COMPENSATION", 2),)),
     (lambda: with_controller(_puma(), "four-channel"), (), ()),
 ])
 def test_the_scenario_codes_the_modes_and_the_modes_name_the_loop(scenario, master, slave):
@@ -50,8 +54,8 @@ def test_the_scenario_codes_the_modes_and_the_modes_name_the_loop(scenario, mast
 
 def test_no_mode_travels_in_the_parameter_arrays():
     for layout in (nd_proposed.master_params(3, 6), nd_proposed.slave_params(3, 6),
-                   nd_pp.params(3, 6)):
-        assert not {"adaptation", "projection", "switching", "compensation"} & set(
+                   nd_pp.params(3, 6), nd_pf.master_params(3, 6), nd_pf.slave_params(3, 6)):
+        assert not {"adaptation", "projection", "switching", "compensation", "gravity"} & set(
             layout.offset)
 
 
@@ -77,6 +81,22 @@ def test_the_step_templates_refuse_to_run_unbound():
     with pytest.raises(ValueError, match="position-position steps are templates: bind their "
                                          "mode COMPENSATION"):
         nd_pp._command_into(z, z, z, z, None, z)
+    with pytest.raises(ValueError, match="nd_pf_master_step is a template: bind its mode "
+                                         "GRAVITY"):
+        nd_pf.nd_pf_master_step(0.0, z, z, z, 1e-3, z, None)
+
+
+def test_the_operators_mode_names_the_chain_loop(tmp_path):
+    csv = tmp_path / "path.csv"
+    csv.write_text("t,x,y\n0.0,0.0,0.0\n1.0,0.02,0.0\n")
+    runs = [pack_nd(bilateral.load_scenario("contact-wall", {
+        **SHORT, "master.robot": "planar3r-chain", "slave.robot": "planar3r-chain",
+        "environment": {"kind": "paper"}, "operator": op}))
+        for op in ({"kind": "human-arm"}, {"kind": "human-arm", "path": str(csv)})]
+    assert [r.force_parts["operator"][3] for r in runs] == [(("MOTION", 0),), (("MOTION", 1),)]
+    names = [loop_of(r).py_func.__name__ for r in runs]
+    assert "__human_arm__o_MOTION0__paper__" in names[0]
+    assert "__human_arm__o_MOTION1__paper__" in names[1]
 
 
 def _pair(**kw):

@@ -12,20 +12,23 @@ The slave's ``u_s`` becomes its command under ``compensation`` as for position-p
 model, gravity included). The master uses no model of its dynamics; on an arm under gravity it
 holds its own weight, ``ghat_x = J^-T g_hat(q)`` of its nominal model (what a haptic device's
 own controller does; without that term the device would fall onto the operator's hand). On an
-arm without gravity the term is not computed and the law is the planar one exactly. Matrices on
-a task of ``d != 3`` dimensions are one number times the identity.
+arm without gravity the term is not computed and the law is the planar one exactly: whether
+the master holds its weight is the master step's mode ``GRAVITY`` (:data:`GRAVITY_MODE`,
+:mod:`bilateral.modes`), derived from the master's nominal model (``master.gravity``) and
+compiled in. Matrices on a task of ``d != 3`` dimensions are one number times the identity.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
+from ...modes import UNSET, Mode
 from ..common import COMPENSATION_MODE
 from ..layout import Layout
 from .layout import constants, layouts
 from .linalg import lu_solve_t_into
 from .model import model_torque_into
-from .position_position import _command_into
+from .position_position import _command_into, _servo_slave_into
 from .registry import NdBuilt, NdControllerPair, layout_constants, register_nd_pair
 from .values import task_matrix, task_vector
 
@@ -36,7 +39,6 @@ def master_params(d: int, b: int) -> Layout:
     return Layout("nd position-force master parameters", (
         ("k_f", 1, "force-scaling gain k_f [-]"),
         ("b", d, "the master's local damping B_m, diagonal [N s/m]"),
-        ("gravity", 1, "1 to hold the master's weight ghat_x (an arm under gravity), 0 not to"),
         ("theta", b, "the master's nominal base parameters (its weight; logged)"),
     ))
 
@@ -51,6 +53,12 @@ def slave_params(d: int, b: int) -> Layout:
     ))
 
 
+GRAVITY_MODE = Mode("GRAVITY", "master.gravity", ("off", "on"),
+                    "whether the master holds its weight ghat_x (its nominal model has "
+                    "gravity)")
+GRAVITY = UNSET  # the master step's mode (bilateral.modes), bound per scenario
+
+
 def build_nd_position_force(scenario, master, slave) -> NdBuilt:
     """Packed parameters and states of the position-force pair on chain arms ``master``,
     ``slave`` (:class:`~bilateral.robots.chain_arms.ChainArms`)."""
@@ -60,7 +68,7 @@ def build_nd_position_force(scenario, master, slave) -> NdBuilt:
     bm, bs = master.nominal.base.count, slave.nominal.base.count
     heavy = bool(np.any(np.asarray(master.nominal.model.gravity) != 0.0))
     mp = master_params(d, bm).pack(
-        k_f=float(spec.k_f), b=task_vector(f"{key}.b_m", spec.b_m, d), gravity=float(heavy),
+        k_f=float(spec.k_f), b=task_vector(f"{key}.b_m", spec.b_m, d),
         theta=master.nominal.theta)
     sp = slave_params(d, bs).pack(
         kp=task_matrix(f"{key}.kp", spec.kp, d), kd=task_matrix(f"{key}.kd", spec.kd, d),
@@ -73,6 +81,7 @@ def build_nd_position_force(scenario, master, slave) -> NdBuilt:
     sstate = np.zeros(layouts(d, slave.dof, bs, "slave")["state"].size)
     return NdBuilt(mp, mstate, sp, sstate, layout_constants(master_params(d, bm), "P_"),
                    layout_constants(slave_params(d, bs), "P_"),
+                   master_modes={GRAVITY_MODE.name: int(heavy)},
                    slave_modes={COMPENSATION_MODE.name: COMPENSATION_MODE.code(spec.compensation)})
 
 
@@ -86,11 +95,14 @@ globals().update(layout_constants(master_params(3, 6), "P_"))
 def nd_pf_master_step(t, state, inputs, p, dt, out, meas):
     """One tick of the force-reflecting master on a chain arm: ``f_m``, ``a_m = 0`` into
     ``out``, ``x_r = x_m`` into ``state``. Allocation-free."""
+    if GRAVITY == UNSET:
+        raise ValueError("nd_pf_master_step is a template: bind its mode GRAVITY "
+                         "(bilateral.loop.nd.assembly)")
     arm = meas
     g = arm.sc[0]
     for i in range(D):
         g[i] = 0.0
-    if p[P_GRAVITY] != 0.0:  # ghat_x = J^-T Y_b(q, 0, 0) theta (n = d: the arm is square)
+    if GRAVITY == 1:  # ghat_x = J^-T Y_b(q, 0, 0) theta (n = d: the arm is square)
         zero = arm.qr
         for j in range(N):
             zero[j] = 0.0
@@ -106,24 +118,13 @@ def nd_pf_master_step(t, state, inputs, p, dt, out, meas):
 
 globals().update(constants(3, 3, 6, "slave"))
 globals().update(layout_constants(slave_params(3, 6), "P_"))
-_command = _command_into  # the name the slave calls (bound to a compiled copy per dimensions)
+_servo_slave = _servo_slave_into  # the name the slave calls (a compiled copy per dimensions)
 
 
 def nd_pf_slave_step(t, state, inputs, p, dt, out, meas):
     """One tick of the position-servo slave on a chain arm: ``f_s``, ``S = 0`` into ``out``.
     Allocation-free."""
-    arm = meas
-    u, f = arm.sc[0], arm.sc[1]
-    for i in range(D):
-        s = 0.0
-        for j in range(D):
-            s += (p[P_KP + i * D + j] * (inputs[IN_XM + j] - inputs[IN_X + j])
-                  + p[P_KD + i * D + j] * (inputs[IN_XDM + j] - inputs[IN_XD + j]))
-        u[i] = s
-    _command(inputs[IN_Q:IN_Q + N], inputs[IN_QD:IN_QD + N], u, p, arm, f)
-    for i in range(D):
-        out[OUT_FS + i] = f[i]
-        out[OUT_S + i] = 0.0
+    _servo_slave(inputs, p, -1, out, meas)  # no local damping
 
 
 ND_POSITION_FORCE = register_nd_pair(NdControllerPair(
@@ -131,4 +132,6 @@ ND_POSITION_FORCE = register_nd_pair(NdControllerPair(
                                    "arms of any task dimension",
     build=build_nd_position_force, master_step=nd_pf_master_step,
     slave_step=nd_pf_slave_step, docs="docs/chain-loop.md", module=__name__,
-    helpers={"_command": _command_into}, slave_modes=(COMPENSATION_MODE,)))
+    helpers={"_command": _command_into, "_servo_slave": _servo_slave_into},
+    master_modes=(GRAVITY_MODE,),
+    slave_modes=(COMPENSATION_MODE,)))

@@ -122,12 +122,13 @@ def nd_pp_master_step(t, state, inputs, p, dt, out, meas):
 globals().update(constants(3, 3, 6, "slave"))
 
 
-def nd_pp_slave_step(t, state, inputs, p, dt, out, meas):
-    """One tick of the position-position slave on a chain arm (``S = 0``)."""
-    arm = meas
+def _servo_slave_into(inputs, p, b, out, arm):
+    """The position-servo slave's tick: ``u = K_p (x_m - x_s) + K_d (xd_m - xd_s) - B xd_s``,
+    ``B`` the diagonal at offset ``b`` of ``p`` (none for ``b < 0``: position-force's slave),
+    commanded under ``COMPENSATION`` (``_command``); ``f_s`` and ``S = 0`` into ``out``."""
     u, f = arm.sc[0], arm.sc[1]
     for i in range(D):
-        s = -p[P_B + i] * inputs[IN_XD + i]
+        s = -p[b + i] * inputs[IN_XD + i] if b >= 0 else 0.0
         for j in range(D):
             s += (p[P_KP + i * D + j] * (inputs[IN_XM + j] - inputs[IN_X + j])
                   + p[P_KD + i * D + j] * (inputs[IN_XDM + j] - inputs[IN_XD + j]))
@@ -138,10 +139,18 @@ def nd_pp_slave_step(t, state, inputs, p, dt, out, meas):
         out[OUT_S + i] = 0.0
 
 
+_servo_slave = _servo_slave_into  # the name the slaves call (a compiled copy per dimensions)
+
+
+def nd_pp_slave_step(t, state, inputs, p, dt, out, meas):
+    """One tick of the position-position slave on a chain arm (``S = 0``)."""
+    _servo_slave(inputs, p, P_B, out, meas)
+
+
 ND_POSITION_POSITION = register_nd_pair(NdControllerPair(
     name="position-position", summary="symmetric PD coupling on chain arms of any task "
                                       "dimension",
     build=build_nd_position_position, master_step=nd_pp_master_step,
     slave_step=nd_pp_slave_step, docs="docs/chain-loop.md", module=__name__,
-    helpers={"_command": _command_into}, master_modes=(COMPENSATION_MODE,),
-    slave_modes=(COMPENSATION_MODE,)))
+    helpers={"_command": _command_into, "_servo_slave": _servo_slave_into},
+    master_modes=(COMPENSATION_MODE,), slave_modes=(COMPENSATION_MODE,)))

@@ -63,7 +63,8 @@ class NdControllerPair:
     docs: str = ""
     module: str = ""
     helpers: dict = field(default_factory=dict)
-    """Templates the steps call by name (compiled with the same globals bound)."""
+    """Templates the steps call by name (compiled with the same globals bound, and with the
+    helpers listed before them: a helper may call those)."""
     master_modes: tuple[Mode, ...] = ()
     slave_modes: tuple[Mode, ...] = ()
 

@@ -105,10 +105,13 @@ def _compile(template, name, options=None, **rebind):
 
 
 def _step(pair, which: str, consts: dict, tag: str):
-    """A controller step compiled with its side's layout and parameter offsets."""
+    """A controller step compiled with its side's layout and parameter offsets, and its
+    helpers (``pair.helpers``, each compiled with those listed before it bound)."""
     template = getattr(pair, f"{which}_step")
-    helpers = {h: _compile(f, f"{h.strip('_')}__{_ident(pair.name)}_{which}__{tag}", **consts)
-               for h, f in pair.helpers.items()}
+    helpers = {}  # in order: a helper may call the ones listed before it
+    for h, f in pair.helpers.items():
+        helpers[h] = _compile(f, f"{h.strip('_')}__{_ident(pair.name)}_{which}__{tag}",
+                              **consts, **helpers)
     return _compile(template, f"{template.__name__}__{tag}{_source_tag(template)}",
                     **consts, **helpers)
 

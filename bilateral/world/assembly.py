@@ -10,6 +10,7 @@ from __future__ import annotations
 
 from ..loop.assembly import _ident, _source_tag
 from ..loop.nd import assembly as _nd
+from ..loop.nd import rk4 as _rk4
 from ..loop.nd import run as _nd_run
 from . import tick as _tick
 
@@ -27,8 +28,10 @@ def compiled_world_tick(run):
     arm_qdd = _nd._compile(_nd_run._arm_qdd, "_arm_qdd_nd")
     deriv = _nd._compile(_tick.master_deriv, f"master_deriv__{op_tag}__{tag}", **k,
                          nd_operator_force=op, _arm_qdd=arm_qdd)
+    stages = _nd._compile(_rk4.rk4_stages, f"rk4_stages_master__{op_tag}__{tag}",
+                          stage_deriv=deriv)
     integrate = _nd._compile(_tick.integrate_master, f"integrate_master__{op_tag}__{tag}",
-                             **k, master_deriv=deriv, _arm_qdd=arm_qdd)
+                             **k, master_deriv=deriv, _arm_qdd=arm_qdd, rk4_stages=stages)
     parts_tag = (f"{_ident(pair.name)}__{_ident(channel.name)}__{op_tag}__{tag}"
                  f"{_nd.modes_tag(built)}{_source_tag(pair.master_step, pair.slave_step, channel.send, channel.receive)}")
     exchange = _nd._compile(_nd_run.exchange, f"exchange__{parts_tag}", **k,

@@ -27,6 +27,7 @@ from ..loop.nd.status import STATUS_SINGULAR_TASK_MASTER, STATUS_SINGULAR_TASK_S
 from ..loop.nd.status import check_nd_state
 from ..loop.status import STATUS_OK
 from ..controllers.nd.arm import kinematics_into, measure_into
+from ..loop.nd.rk4 import rk4_stages  # noqa: F401  (rebound to a copy bound to master_deriv)
 
 TASK_POSITION, TASK_PLANAR, TASK_POSE = 0, 1, 2
 """Task codes (:data:`bilateral.robots.chain.tasks.TASKS`)."""
@@ -77,9 +78,9 @@ def master_deriv(t, y, arm_m, op, w, dy):
 def integrate_master(t, h, substeps, arm_m, op, w):
     """``substeps`` classical RK4 steps of the master's half of ``w.y`` over one tick, stage 1
     of the first from the tick's measurement (as
-    :func:`bilateral.loop.nd.run.integrate_tick`)."""
-    y, yt, k1, k2, k3, k4 = w.y, w.yt, w.k1, w.k2, w.k3, w.k4
-    m = 2 * NM
+    :func:`bilateral.loop.nd.run.integrate_tick`; the other stages
+    :func:`~bilateral.loop.nd.rk4.rk4_stages` of :func:`master_deriv`)."""
+    y, k1 = w.y, w.k1
     for sub in range(substeps):
         ts = t + sub * h
         if sub == 0:
@@ -88,17 +89,7 @@ def integrate_master(t, h, substeps, arm_m, op, w):
                 k1[i] = y[NM + i]
         else:
             master_deriv(ts, y, arm_m, op, w, k1)
-        for i in range(m):
-            yt[i] = y[i] + 0.5 * h * k1[i]
-        master_deriv(ts + 0.5 * h, yt, arm_m, op, w, k2)
-        for i in range(m):
-            yt[i] = y[i] + 0.5 * h * k2[i]
-        master_deriv(ts + 0.5 * h, yt, arm_m, op, w, k3)
-        for i in range(m):
-            yt[i] = y[i] + h * k3[i]
-        master_deriv(ts + h, yt, arm_m, op, w, k4)
-        for i in range(m):
-            y[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
+        rk4_stages(ts, h, 2 * NM, arm_m, op, w)
 
 
 def world_tick(k, grid, plant, forces, ctrl, chan, log, work, mj, adr, rows):

@@ -26,6 +26,7 @@ from ...channels.registry import no_decode
 from ...mapping.channel import is_mapped
 from ..assembly import _ident, _source_tag, part_modes_tag
 from . import forces as _forces
+from . import rk4 as _rk4
 from . import run as _run
 
 _CACHE: dict = {}
@@ -197,8 +198,9 @@ def compiled_nd_loop(pair, channel, force_parts, dims: Dims, built):
                      nd_operator_force=op, nd_environment_force=env, _arm_qdd=arm_qdd)
     measured = _compile(_run.measured_deriv, f"measured_deriv__{tag}", **k,
                         _arm_qdd=arm_qdd)
+    stages = _compile(_rk4.rk4_stages, f"rk4_stages__{forces_tag}__{tag}", stage_deriv=deriv)
     integrate = _compile(_run.integrate_tick, f"integrate_tick__{forces_tag}__{tag}",
-                         plant_deriv=deriv, measured_deriv=measured)
+                         plant_deriv=deriv, measured_deriv=measured, rk4_stages=stages)
     parts_tag = (f"{_ident(pair.name)}__{_ident(channel.name)}__{forces_tag}__{tag}"
                  f"{modes_tag(built)}{_source_tag(pair.master_step, pair.slave_step, channel.send, channel.receive)}")
     exchange = _compile(_run.exchange, f"exchange__{parts_tag}", **k,

@@ -31,6 +31,7 @@ from .status import (
 )
 from ..status import STATUS_OK
 from ...channels.registry import no_decode as channel_decode  # noqa: F401  (rebound per channel)
+from .rk4 import rk4_stages  # noqa: F401  (rebound to a copy bound to plant_deriv)
 
 
 def _arm_qdd(q, qd, tau, f, sign, arm, out):
@@ -81,8 +82,9 @@ def measured_deriv(y, plant, w, dy):
 
 def integrate_tick(t, h, substeps, plant, forces, w):
     """``substeps`` classical RK4 steps of ``w.y`` (in place) over one tick (stage 1 of the
-    first from the tick's measurement, :func:`measured_deriv`)."""
-    y, yt, k1, k2, k3, k4 = w.y, w.yt, w.k1, w.k2, w.k3, w.k4
+    first from the tick's measurement, :func:`measured_deriv`; the other stages
+    :func:`~bilateral.loop.nd.rk4.rk4_stages` of :func:`plant_deriv`)."""
+    y, k1 = w.y, w.k1
     m = y.shape[0]
     for sub in range(substeps):
         ts = t + sub * h
@@ -90,17 +92,7 @@ def integrate_tick(t, h, substeps, plant, forces, w):
             measured_deriv(y, plant, w, k1)
         else:
             plant_deriv(ts, y, plant, forces, w, k1)
-        for i in range(m):
-            yt[i] = y[i] + 0.5 * h * k1[i]
-        plant_deriv(ts + 0.5 * h, yt, plant, forces, w, k2)
-        for i in range(m):
-            yt[i] = y[i] + 0.5 * h * k2[i]
-        plant_deriv(ts + 0.5 * h, yt, plant, forces, w, k3)
-        for i in range(m):
-            yt[i] = y[i] + h * k3[i]
-        plant_deriv(ts + h, yt, plant, forces, w, k4)
-        for i in range(m):
-            y[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
+        rk4_stages(ts, h, m, plant, forces, w)
 
 
 def exchange(k, t, dt, plant, ctrl, chan, w):

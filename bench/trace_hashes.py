@@ -43,17 +43,25 @@ def digest(trace) -> str:
     return hashlib.sha256(np.ascontiguousarray(trace.data).tobytes()).hexdigest()[:16]
 
 
-def main() -> int:
-    runs = cases()
+def hashes(alone, batched=()) -> dict:
+    """``label -> [digest, status, rows]`` of each ``(label, scenario)`` of ``alone``
+    simulated by itself, with ``"batch-same"`` (or ``"batch-DIFFERS:<digest>"``) appended for
+    each of ``batched`` (labels of ``alone``) run in one batch."""
     out = {}
-    for label, scenario in runs:
+    for label, scenario in alone:
         trace = bilateral.simulate(scenario)
         out[label] = [digest(trace), trace.status, trace.n_rows]
-    for (label, _), trace in zip(runs, bilateral.simulate_batch([s for _, s in runs],
-                                                                workers=2)):
-        out[label].append("batch-same" if digest(trace) == out[label][0]
-                          else "batch-DIFFERS:" + digest(trace))
-    json.dump(out, sys.stdout, indent=1)
+    if batched:
+        for (label, _), trace in zip(batched, bilateral.simulate_batch(
+                [s for _, s in batched], workers=2)):
+            out[label].append("batch-same" if digest(trace) == out[label][0]
+                              else "batch-DIFFERS:" + digest(trace))
+    return out
+
+
+def main() -> int:
+    runs = cases()
+    json.dump(hashes(runs, runs), sys.stdout, indent=1)
     sys.stdout.write("\n")
     return 0
 

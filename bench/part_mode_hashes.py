@@ -1,4 +1,4 @@
-"""SHA-256 of the traces of every operator's and environment's mode: the human-arm operator's
+"""SHA-256 of the traces of the human-arm operator's modes and of every contact law: its
 minimum-jerk reaches and recorded path, every contact law on one plane, the tissue block, one
 law on several surfaces and several laws at once, on the planar loop; the operator's modes on
 chain arms too (the dimension-generic loop) and with the slave in a MuJoCo world; the planar

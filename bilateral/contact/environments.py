@@ -1,11 +1,10 @@
 """The contact environments as registered parts: ``environment.kind = "plane"`` (one wall),
 ``"surfaces"`` (several at once) and ``"tissue"`` (soft tissue behind one surface).
 
-All three share one compiled kernel, :func:`~.surfaces.surfaces_force_template`, over the
-packed surfaces (:mod:`.surfaces`), whose mode ``LAW`` (the law of every surface, or ``mixed``)
-each scenario binds (:func:`contact_modes`); their builders pack the table's surfaces and run
-the checks of :mod:`.checks` (a slave that starts inside a surface is an error, a step too long
-for the contact's stiffness a warning).
+All three share one compiled kernel, :func:`~.surfaces.surfaces_force`, over the packed
+surfaces (:mod:`.surfaces`); their builders pack the table's surfaces and run the checks of
+:mod:`.checks` (a slave that starts inside a surface is an error, a step too long for the
+contact's stiffness a warning).
 """
 
 from __future__ import annotations
@@ -19,8 +18,7 @@ from .checks import check_contact
 from .laws import LAW_CODES, LAW_HUNT_CROSSLEY, LAW_TISSUE
 from .specs import PlaneSpec, SurfacesSpec, TissueSpec, surfaces_of
 from .surfaces import (
-    LAW_MODE, S_DAMPING, S_LAW, S_NORMAL, S_POINT, S_SHAPE, S_STIFFNESS, SURFACE_WIDTH, law_mode,
-    surfaces_force_template,
+    S_DAMPING, S_LAW, S_NORMAL, S_POINT, S_SHAPE, S_STIFFNESS, SURFACE_WIDTH, surfaces_force,
 )
 
 
@@ -49,28 +47,23 @@ def build_contact(scenario) -> np.ndarray:
     return pack_surfaces(scenario.environment)
 
 
-def contact_modes(scenario) -> dict[str, int]:
-    """The kernel's mode ``LAW`` for the scenario's surfaces (:func:`~.surfaces.law_mode`)."""
-    return law_mode(s.law for s in surfaces_of(scenario.environment))
-
-
 CONTACT_KINDS = ("plane", "surfaces", "tissue")
 """The environment kinds of this package (the transparency metrics apply to them)."""
 
 PLANE = register_environment(Environment(
     name="plane", summary="a unilateral wall (Kelvin-Voigt, Hunt-Crossley or tissue law) at a "
                           "point and normal of the task plane",
-    spec=PlaneSpec, build=build_contact, force=surfaces_force_template,
-    docs="docs/contact.md", module=__name__, modes=(LAW_MODE,), modes_of=contact_modes))
+    spec=PlaneSpec, build=build_contact, force=surfaces_force, docs="docs/contact.md",
+    module=__name__))
 
 SURFACES = register_environment(Environment(
     name="surfaces", summary="several unilateral surfaces at once ([[environment.surfaces]]), "
                              "their forces added",
-    spec=SurfacesSpec, build=build_contact, force=surfaces_force_template,
-    docs="docs/contact.md", module=__name__, modes=(LAW_MODE,), modes_of=contact_modes))
+    spec=SurfacesSpec, build=build_contact, force=surfaces_force, docs="docs/contact.md",
+    module=__name__))
 
 TISSUE = register_environment(Environment(
     name="tissue", summary="soft tissue behind a surface: exponential stiffening, "
                            "Hunt-Crossley damping",
-    spec=TissueSpec, build=build_contact, force=surfaces_force_template,
-    docs="docs/contact.md", module=__name__, modes=(LAW_MODE,), modes_of=contact_modes))
+    spec=TissueSpec, build=build_contact, force=surfaces_force, docs="docs/contact.md",
+    module=__name__))

@@ -11,12 +11,7 @@ and the surface pushes the slave along ``n`` with the law's normal force ``f >= 
 the contact is at the tip point, frictionless). Out of contact with every surface ``f_e = 0``.
 
 Parameters are packed as ``[count, surface 0, surface 1, ...]`` with each surface laid out as
-:data:`SURFACE_FIELDS`. Which law the kernel evaluates is its mode ``LAW`` (:data:`LAW_MODE`,
-:mod:`bilateral.modes`), compiled in: one law for every surface (``kelvin-voigt``,
-``hunt-crossley``, ``tissue``: the other laws' code is not in the loop), or ``mixed``, surfaces
-of different laws, where each surface's law code (its ``law`` field) selects its law as it is
-evaluated. :func:`surfaces_force` is the kernel bound to ``mixed`` (right for any surfaces),
-for use outside the loop.
+:data:`SURFACE_FIELDS`.
 """
 
 from __future__ import annotations
@@ -25,8 +20,7 @@ import numpy as np
 from numba import njit
 
 from ..layouts import offsets
-from ..modes import UNSET, Mode, bind_modes
-from .laws import LAW_CODES, normal_force
+from .laws import normal_force
 
 SURFACE_FIELDS = (
     ("point", 2, "a point of the surface, task coordinates from home [m]"),
@@ -42,22 +36,11 @@ S_STIFFNESS, S_DAMPING, S_SHAPE = _S["stiffness"], _S["damping"], _S["shape"]
 MAX_SURFACES = 16
 """Most surfaces one environment may hold (each is evaluated at every RK4 stage)."""
 
-LAW_MODE = Mode("LAW", "environment.law", (*LAW_CODES, "mixed"),
-                "the contact law of every surface (its code in LAW_CODES), or mixed: each "
-                "surface's own law")
-LAW_MIXED = LAW_MODE.choices.index("mixed")
-LAW = UNSET
-"""The kernel's mode (a template's value; the environment's record binds it)."""
-
 
 @njit(cache=True, inline="always")
-def surfaces_force_template(t, x, xd, p):
+def surfaces_force(t, x, xd, p):
     """``f_e`` [N, N, N m] of the slave on the surfaces packed in ``p`` at task pose ``x`` [m]
-    and velocity ``xd`` [m/s] (3-tuples); zero out of contact, never pulling. The template of
-    the environments' kernel: its mode ``LAW`` is bound per scenario."""
-    if LAW == UNSET:
-        raise ValueError("surfaces_force_template is a template: bind its mode LAW "
-                         "(bilateral.interaction.Environment.kernels)")
+    and velocity ``xd`` [m/s] (3-tuples); zero out of contact, never pulling."""
     fx = 0.0
     fy = 0.0
     for i in range(int(p[0])):
@@ -65,23 +48,11 @@ def surfaces_force_template(t, x, xd, p):
         nx, ny = p[o + S_NORMAL], p[o + S_NORMAL + 1]
         delta = nx * (p[o + S_POINT] - x[0]) + ny * (p[o + S_POINT + 1] - x[1])
         if delta > 0.0:
-            law = int(p[o + S_LAW]) if LAW == LAW_MIXED else LAW
-            f = normal_force(law, delta, -(nx * xd[0] + ny * xd[1]),
+            f = normal_force(int(p[o + S_LAW]), delta, -(nx * xd[0] + ny * xd[1]),
                              p[o + S_STIFFNESS], p[o + S_DAMPING], p[o + S_SHAPE])
             fx -= f * nx
             fy -= f * ny
     return fx, fy, 0.0
-
-
-surfaces_force = bind_modes(surfaces_force_template, {LAW_MODE.name: LAW_MIXED})
-"""The kernel for surfaces of any laws (``LAW = mixed``), for use outside the loop."""
-
-
-def law_mode(laws) -> dict[str, int]:
-    """The code of mode ``LAW`` for surfaces of the laws ``laws`` (names of
-    :data:`~.laws.LAW_CODES`): that law's when they share one, else ``mixed``."""
-    names = set(laws)
-    return {LAW_MODE.name: LAW_MODE.code(names.pop()) if len(names) == 1 else LAW_MIXED}
 
 
 def unpack(p: np.ndarray) -> list[dict]:

@@ -22,7 +22,7 @@ table, a subclass of :class:`OperatorSpec` / :class:`EnvironmentSpec` whose ``ki
 to its name) and ``docs``. The loop is compiled once per combination of parts.
 
 A part's choices that change what its kernels do (the human-arm operator's reaches or recorded
-path, a contact surface's law) are *modes* (:mod:`bilateral.modes`), never packed as floats:
+path) are *modes* (:mod:`bilateral.modes`), never packed as floats:
 the record lists them (``modes``, each a :class:`~bilateral.modes.Mode` whose global one of
 its kernels reads) and ``modes_of(scenario)`` returns their codes; the loop is compiled with
 them bound (:meth:`Operator.kernels`, :meth:`Environment.kernels`, :func:`built_modes`), one

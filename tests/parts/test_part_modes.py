@@ -1,6 +1,6 @@
 """Operators' and environments' modes (bilateral.modes), never packed as floats: declared by
 their records, checked where they register and are built, bound per scenario, one compiled
-specialisation per choice (the human-arm operator's motion, a contact surface's law)."""
+specialisation per choice (the human-arm operator's motion, the example operator's wave)."""
 
 from __future__ import annotations
 
@@ -11,9 +11,6 @@ import pytest
 
 import bilateral
 from bilateral.cli.main import main
-from bilateral.contact.environments import pack_surfaces
-from bilateral.contact.specs import PlaneSpec
-from bilateral.contact.surfaces import LAW_MIXED, surfaces_force, surfaces_force_template
 from bilateral.errors import ParameterError, ParameterTypeError
 from bilateral.interaction import (
     ENVIRONMENTS, OPERATORS, Environment, EnvironmentSpec, Operator, OperatorSpec,
@@ -23,7 +20,7 @@ from bilateral.interaction import human_arm as ha
 from bilateral.interaction.registry import built_modes
 from bilateral.loop import compiled_loop, parts_of
 from bilateral.loop.assembly import specialisation_name
-from bilateral.modes import Mode, bind_modes
+from bilateral.modes import Mode
 from bilateral.simulate import pack_scenario
 
 from .conftest import EXAMPLES
@@ -54,13 +51,13 @@ def test_the_human_arm_motion_is_a_mode_and_no_longer_a_parameter(tmp_path):
     assert "mode" not in {name for name, _, _ in ha.PARAMS}
     reaches = _scenario({"kind": "human-arm"})
     path = _scenario({"kind": "human-arm", "path": _path_csv(tmp_path)})
-    assert pack_scenario(reaches).part_modes == ((("MOTION", 0),), (("LAW", 0),))
-    assert pack_scenario(path).part_modes == ((("MOTION", 1),), (("LAW", 0),))
+    assert pack_scenario(reaches).part_modes == ((("MOTION", 0),), ())
+    assert pack_scenario(path).part_modes == ((("MOTION", 1),), ())
     a = parts_of(reaches, pack_scenario(reaches).modes)
     b = parts_of(path, pack_scenario(path).modes)
     assert a[:5] == b[:5] and a.part_modes != b.part_modes
-    assert specialisation_name(a).endswith("__o_MOTION0__e_LAW0")
-    assert specialisation_name(b).endswith("__o_MOTION1__e_LAW0")
+    assert specialisation_name(a).endswith("__o_MOTION0")
+    assert specialisation_name(b).endswith("__o_MOTION1")
     assert compiled_loop(a) is not compiled_loop(b)
     assert compiled_loop(a) is compiled_loop(parts_of(reaches, pack_scenario(reaches).modes))
 
@@ -77,41 +74,9 @@ def test_the_human_arm_drive_is_a_template_until_its_motion_is_bound():
     assert drive(0.5, p) == tuple(m[i] * a[i] + b[i] * v[i] + k[i] * x[i] for i in range(3))
 
 
-# ------------------------------------------------------------------ the contact laws
-
 TWO_KV = {"kind": "surfaces", "surfaces": [
     {"point": [0.05, 0.0], "normal": [-1.0, 0.0]},
     {"point": [0.0, 0.05], "normal": [0.0, -1.0], "stiffness": 2000.0}]}
-
-
-@pytest.mark.parametrize("environment, code", [
-    ({"kind": "plane"}, 0),
-    ({"kind": "plane", "law": "hunt-crossley", "stiffness": 2.0e6, "damping": 6.0e5}, 1),
-    ({"kind": "plane", "law": "tissue", "stiffness": 300.0}, 2),
-    ({"kind": "tissue"}, 2),
-    ({"kind": "surfaces"}, LAW_MIXED),   # Kelvin-Voigt and Hunt-Crossley at once
-    (TWO_KV, 0),
-])
-def test_the_contact_law_is_the_environments_mode(environment, code):
-    sc = _scenario(environment=environment)
-    assert pack_scenario(sc).part_modes[1] == (("LAW", code),)
-    assert specialisation_name(parts_of(sc, pack_scenario(sc).modes)).endswith(f"__e_LAW{code}")
-
-
-@pytest.mark.parametrize("law, shape", [("kelvin-voigt", {}), ("hunt-crossley",
-                                                                {"exponent": 1.5}),
-                                        ("tissue", {"stiffening": 150.0})])
-def test_a_bound_law_gives_the_bits_of_the_law_read_per_surface(law, shape):
-    p = pack_surfaces(PlaneSpec(law=law, stiffness=3000.0, damping=0.5, **shape))
-    bound = bind_modes(surfaces_force_template, {"LAW": ("kelvin-voigt", "hunt-crossley",
-                                                          "tissue").index(law)})
-    for depth, rate in ((-0.001, 0.1), (0.001, 0.1), (0.004, -0.2), (0.01, -5.0)):
-        x, xd = (0.05 + depth, 0.0, 0.0), (rate, 0.0, 0.0)
-        assert bound(0.0, x, xd, p) == surfaces_force(0.0, x, xd, p)
-    assert bound(0.0, (0.055, 0.0, 0.0), (0.0, 0.0, 0.0), p)[0] > 0.0
-    with pytest.raises(ValueError, match="surfaces_force_template is a template: bind its "
-                                         "mode LAW"):
-        surfaces_force_template(0.0, (0.0, 0.0, 0.0), (0.0, 0.0, 0.0), p)
 
 
 # ------------------------------------------------------------------ registration and build
@@ -176,12 +141,10 @@ def test_a_choice_a_part_refuses_is_named_by_its_key():
         built_modes(_operator(modes_of=choose), _scenario())
 
 
-def test_list_parts_shows_the_operators_and_environments_modes(capsys):
+def test_list_parts_shows_an_operators_modes(capsys):
     assert main(["list", "--parts"]) == 0
     out = capsys.readouterr().out
     assert "modes (compiled in, docs/modes.md): operator.path (reaches|path)" in out
-    assert ("modes (compiled in, docs/modes.md): environment.law (kelvin-voigt|hunt-crossley|"
-            "tissue|mixed)") in out
 
 
 # ------------------------------------------------------------------ the worked example

@@ -6,7 +6,8 @@ Three loops, each timed over the same ticks of ``puma560-fig4``:
 
 ``compiled``
     ``bilateral.simulate``: the dimension-generic loop, everything compiled (median whole
-    call's loop time).
+    call's loop time by the wall clock), and the compiled loop alone timed by its thread's
+    CPU time (median of ``repeat`` calls).
 ``pinocchio``
     A Python loop per tick: the compiled measurement and controllers (the loop's own kernels:
     the tick of :func:`bilateral.loop.nd.run.run_nd_loop` with its integration left out), then
@@ -18,7 +19,10 @@ Three loops, each timed over the same ticks of ``puma560-fig4``:
 The Python-driven loops hold the operator's and environment's forces over the tick (sampled
 at it) where the compiled loop evaluates them at every RK4 stage: their plants do less work.
 Both models get the built-in PUMA 560's armature and no gravity, as the scenario. Each loop's
-plant-only cost (the time in ``aba`` or ``mj_step`` per tick) is reported too.
+plant-only cost (the time in ``aba`` or ``mj_step`` per tick) is reported too. Every loop is
+timed by the wall clock and by its thread's CPU time (``time.thread_time``: on a shared
+machine the figure that other processes' load inflates least); the ratios "compiled is x
+faster" are given for both, CPU against CPU (the compiled loop alone) and wall against wall.
 
 With ``--baseline DIR`` (a source tree of another commit, e.g. from ``git archive``), the
 compiled loop of ``DIR`` and of this tree are timed too, in fresh processes alternated round
@@ -125,8 +129,19 @@ def compiled(scenario, repeat: int) -> dict:
     simulate(scenario)  # compile and warm
     walls = [simulate(scenario).wall_time_s for _ in range(repeat)]
     n = scenario.simulation.n_steps
+    run = pack_nd(scenario)
+    loop = _asm.compiled_nd_loop(run.pair, run.channel, run.force_parts, run.dims, run.built)
+    cpus = []
+    for _ in range(repeat):
+        grid, plant, forces, ctrl, chan, work = loop_args(run)
+        log = np.empty((run.n_rows, len(run.columns)))
+        c0 = time.thread_time()
+        loop(grid, plant, forces, ctrl, chan, log, (0, run.n_steps), work)
+        cpus.append(time.thread_time() - c0)
     return {"ticks": n, "median_s": statistics.median(walls),
-            "ticks_per_s": n / statistics.median(walls)}
+            "ticks_per_s": n / statistics.median(walls),
+            "loop_cpu_s": statistics.median(cpus),
+            "cpu_ticks_per_s": n / statistics.median(cpus), "cpu_rounds": cpus}
 
 
 def _python_loop(scenario, step_plants) -> dict:
@@ -138,19 +153,22 @@ def _python_loop(scenario, step_plants) -> dict:
     loop(grid, plant, forces, ctrl, chan, log, (0, 1), work)  # compile
     grid, plant, forces, ctrl, chan, work = loop_args(run)
     y = work.y
-    plant_time = 0.0
-    t0 = time.perf_counter()
+    plant_time = plant_cpu = 0.0
+    t0, c0 = time.perf_counter(), time.thread_time()
     for k in range(run.n_steps):
         loop(grid, plant, forces, ctrl, chan, log, (k, k + 1), work)
         arm_m, arm_s = plant
         tau_m = work.tau_m + arm_m.J.T @ work.fh   # held over the tick
         tau_s = work.tau_s - arm_s.J.T @ work.fe
-        p0 = time.perf_counter()
+        p0, pc0 = time.perf_counter(), time.thread_time()
         step_plants(y, nm, ns, tau_m, tau_s, run.dt)
         plant_time += time.perf_counter() - p0
-    wall = time.perf_counter() - t0
+        plant_cpu += time.thread_time() - pc0
+    wall, cpu = time.perf_counter() - t0, time.thread_time() - c0
     return {"ticks": run.n_steps, "wall_s": wall, "ticks_per_s": run.n_steps / wall,
-            "plant_s_per_tick": plant_time / run.n_steps}
+            "cpu_s": cpu, "cpu_ticks_per_s": run.n_steps / cpu,
+            "plant_s_per_tick": plant_time / run.n_steps,
+            "plant_cpu_s_per_tick": plant_cpu / run.n_steps}
 
 
 def pinocchio_loop(scenario) -> dict:
@@ -221,19 +239,24 @@ def main(ticks: int = 5000, repeat: int = 3, baseline: Path | None = None) -> di
     for key in ("pinocchio", "mujoco"):
         res[key]["compiled_speedup"] = (res["compiled"]["ticks_per_s"]
                                         / res[key]["ticks_per_s"])
+        res[key]["compiled_speedup_cpu"] = (res["compiled"]["cpu_ticks_per_s"]
+                                            / res[key]["cpu_ticks_per_s"])
     return res
 
 
 def render(res: dict) -> list[str]:
     c = res["compiled"]
-    lines = ["| loop (puma560-fig4, 6-DOF pair) | ticks/s | compiled is x faster | plant per tick |",
-             "| --- | ---: | ---: | ---: |",
-             f"| compiled (`bilateral.simulate`) | {c['ticks_per_s']:,.0f} | 1 | (inside) |"]
+    lines = ["| loop (puma560-fig4, 6-DOF pair) | ticks/s (CPU) | compiled is x faster (CPU) | "
+             "ticks/s (wall) | compiled is x faster (wall) | plant per tick (CPU) |",
+             "| --- | ---: | ---: | ---: | ---: | ---: |",
+             f"| compiled (loop alone by CPU; `bilateral.simulate` by wall) | "
+             f"{c['cpu_ticks_per_s']:,.0f} | 1 | {c['ticks_per_s']:,.0f} | 1 | (inside) |"]
     for key, label in (("pinocchio", "Python loop, Pinocchio `aba` RK4"),
                        ("mujoco", "Python loop, MuJoCo `mj_step` RK4")):
         r = res[key]
-        lines.append(f"| {label} | {r['ticks_per_s']:,.0f} | {r['compiled_speedup']:.1f} | "
-                     f"{r['plant_s_per_tick'] * 1e6:.1f} us |")
+        lines.append(f"| {label} | {r['cpu_ticks_per_s']:,.0f} | "
+                     f"{r['compiled_speedup_cpu']:.1f} | {r['ticks_per_s']:,.0f} | "
+                     f"{r['compiled_speedup']:.1f} | {r['plant_cpu_s_per_tick'] * 1e6:.1f} us |")
     ba = res.get("before_after")
     if ba is not None:
         m, r = ba["median"], ba["rounds"]

@@ -2,7 +2,9 @@
 
     python bench/chain_kernels.py [--quick] [--markdown]
 
-Per-call cost of the mass matrix, forward dynamics, inverse dynamics and the regressor:
+Per-call cost of the mass matrix, forward dynamics (CRBA and Cholesky, and the
+articulated-body algorithm of ``bilateral/robots/chain/aba.py``), inverse dynamics and the
+regressor:
 ``compiled`` calls the kernel from a compiled loop (what a compiled control loop pays),
 ``from Python`` calls the same kernel from the interpreter (numba's dispatch included),
 Pinocchio (``crba``, ``aba``, ``rnea``, ``computeJointTorqueRegressor``) and MuJoCo
@@ -30,6 +32,7 @@ sys.path.insert(0, str(ROOT))
 from bilateral.robots.chain import builtin_arm, builtin_path  # noqa: E402
 from bilateral.robots.chain import kernels as K  # noqa: E402
 from bilateral.robots.chain import regressor as R  # noqa: E402
+from bilateral.robots.chain.aba import aba_forward_dynamics_into  # noqa: E402
 from bilateral.robots.chain.rollout import rk4_rollout_into  # noqa: E402
 
 REPEATS = 7
@@ -47,6 +50,13 @@ def _loop_fd(count, q, qd, tau, ch, work, out):
     for i in range(count):
         q[0] += 1e-9
         K.forward_dynamics_into(q, qd, tau, ch, work, out)
+
+
+@njit
+def _loop_aba(count, q, qd, tau, ch, work, out):
+    for i in range(count):
+        q[0] += 1e-9
+        aba_forward_dynamics_into(q, qd, tau, ch, work, out)
 
 
 @njit
@@ -116,6 +126,13 @@ def main(argv=()) -> dict:
         "forward dynamics": {
             "compiled": lambda c: _loop_fd(c, q.copy(), qd, tau, ch, work, out),
             "from Python": python_loop(lambda: K.forward_dynamics_into(q, qd, tau, ch, work, out)),
+            "Pinocchio": python_loop(lambda: pin.aba(pm, pd, q, qd, tau)),
+            "MuJoCo": python_loop(lambda: mujoco.mj_forward(mm, md)),
+        },
+        "forward dynamics (ABA)": {
+            "compiled": lambda c: _loop_aba(c, q.copy(), qd, tau, ch, work, out),
+            "from Python": python_loop(lambda: aba_forward_dynamics_into(q, qd, tau, ch, work,
+                                                                         out)),
             "Pinocchio": python_loop(lambda: pin.aba(pm, pd, q, qd, tau)),
             "MuJoCo": python_loop(lambda: mujoco.mj_forward(mm, md)),
         },

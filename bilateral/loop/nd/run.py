@@ -25,7 +25,7 @@ from __future__ import annotations
 import numpy as np
 
 from ...controllers.nd.arm import kinematics_into, measure_into
-from ...robots.chain.kernels import forward_dynamics_into
+from ...robots.chain.aba import aba_forward_dynamics_into
 from .status import (
     STATUS_SINGULAR_TASK_MASTER, STATUS_SINGULAR_TASK_SLAVE, check_nd_state,
 )
@@ -34,15 +34,16 @@ from ...channels.registry import no_decode as channel_decode  # noqa: F401  (reb
 
 
 def _arm_qdd(q, qd, tau, f, sign, arm, out):
-    """Joint accelerations of an arm under ``tau + sign J^T f`` (``J`` and the joint
-    transforms in ``arm.work`` from :func:`kinematics_into` at ``(q, qd)``), into ``out``."""
+    """Joint accelerations of an arm under ``tau + sign J^T f`` (``J`` and the link frames
+    in ``arm.work`` from :func:`kinematics_into` at ``(q, qd)``), into ``out``, by the
+    articulated-body algorithm (:mod:`bilateral.robots.chain.aba`)."""
     d, n = arm.J.shape
     for j in range(n):
         s = tau[j]
         for i in range(d):
             s += sign * arm.J[i, j] * f[i]
         arm.fq[j] = s
-    forward_dynamics_into(q, qd, arm.fq, arm.ch, arm.work, out, False)
+    aba_forward_dynamics_into(q, qd, arm.fq, arm.ch, arm.work, out, False)
 
 
 def plant_deriv(t, y, plant, forces, w, dy):

@@ -105,6 +105,13 @@ class ChainWork(NamedTuple):
     zero: np.ndarray  # (n,) zeros
     F: np.ndarray  # (6, 10) regressor columns being moved down the chain
     Y: np.ndarray  # (n, 10 n) full regressor (for the base regressor)
+    IA: np.ndarray  # (n, 6, 6) articulated inertias (ABA, .aba)
+    pA: np.ndarray  # (n, 6) articulated bias forces
+    U: np.ndarray  # (n, 6) I^A S
+    cA: np.ndarray  # (n, 6) velocity-product accelerations
+    DA: np.ndarray  # (n,) S^T I^A S + armature
+    uA: np.ndarray  # (n,) tau - damping qd - S^T p^A
+    SA: np.ndarray  # (6, n) joints' motion subspaces in base coordinates
 
 
 def make_work(n: int) -> ChainWork:
@@ -115,6 +122,8 @@ def make_work(n: int) -> ChainWork:
         np.zeros(n), np.zeros((n, 3)), np.zeros((n, 3, 3)), np.zeros((n, 3, 3)),
         np.zeros((n, 3)), np.zeros((n, n)), np.zeros((n, n)), np.zeros(n), np.zeros(n),
         np.zeros(n), np.zeros((6, 10)), np.zeros((n, 10 * n)),
+        np.zeros((n, 6, 6)), np.zeros((n, 6)), np.zeros((n, 6)), np.zeros((n, 6)), np.zeros(n),
+        np.zeros(n), np.zeros((6, n)),
     )
 
 

@@ -12,7 +12,9 @@ integration of a tick (``substeps`` RK4 steps), the trace row, and the chain ker
 pieces are made of. The whole tick is the median of ``simulate`` calls over the scenario's
 first ``--ticks`` ticks (the loop's own time, ``Trace.wall_time_s``: the set-up of a run, its
 base parameters found by QR among it, left out). The pieces: CPU time per call [us], median of
-``--repeat`` batches, one run.
+``--repeat`` batches, one run. The calling loops are compiled as the tick's kernels are
+(``KERNEL_OPTIONS``, without numba's reference counting), so that a piece's figure is not
+inflated by the counting of the arrays a loop with the runtime would take out of the arms.
 """
 
 from __future__ import annotations
@@ -25,7 +27,6 @@ import time
 from pathlib import Path
 
 import numpy as np
-from numba import njit
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
@@ -33,48 +34,72 @@ sys.path.insert(0, str(ROOT))
 from bilateral import load_scenario, simulate  # noqa: E402
 from bilateral.controllers.nd.arm import kinematics_into, measure_into  # noqa: E402
 from bilateral.loop.nd import loop_args, loop_of, pack_nd  # noqa: E402
+from bilateral.robots.chain.aba import aba_forward_dynamics_into  # noqa: E402
+from bilateral.robots.chain.base_dynamics import (  # noqa: E402
+    base_regressor_t_into, base_torque_into,
+)
+from bilateral.robots.chain.jit import kernel  # noqa: E402
 from bilateral.robots.chain.kernels import forward_dynamics_into  # noqa: E402
 from bilateral.robots.chain.regressor import base_regressor_into  # noqa: E402
 
 
-@njit
+@kernel
 def _measure(count, y, n, arm):
     for _ in range(count):
         measure_into(y[0:n], y[n:2 * n], arm)
 
 
-@njit
+@kernel
 def _kinematics(count, y, n, arm):
     for _ in range(count):
         kinematics_into(y[0:n], y[n:2 * n], arm)
 
 
-@njit
+@kernel
 def _forward_dynamics(count, y, n, arm):
     for _ in range(count):
         forward_dynamics_into(y[0:n], y[n:2 * n], arm.fq, arm.ch, arm.work, arm.qdd)
 
 
-@njit
+@kernel
+def _aba(count, y, n, arm):
+    for _ in range(count):
+        aba_forward_dynamics_into(y[0:n], y[n:2 * n], arm.fq, arm.ch, arm.work, arm.qdd)
+
+
+@kernel
+def _base_torque(count, y, n, theta, arm):
+    for _ in range(count):
+        base_torque_into(y[0:n], y[n:2 * n], arm.qr, theta, arm.cols, arm.ch_theta,
+                         arm.work_nom, arm.tq)
+
+
+@kernel
+def _base_regressor_t(count, arm):
+    for _ in range(count):
+        base_regressor_t_into(arm.ch_nom, arm.cols, arm.work_nom, arm.qr, arm.gb)
+
+
+@kernel
 def _base_regressor(count, y, n, arm):
     for _ in range(count):
         base_regressor_into(y[0:n], y[n:2 * n], arm.qr, arm.ch_nom, arm.cols, arm.work_nom,
                             arm.Yb)
 
 
-@njit
+@kernel
 def _exchange(count, exchange, dt, plant, ctrl, chan, w):
     for k in range(count):
         exchange(1, dt, dt, plant, ctrl, chan, w)
 
 
-@njit
+@kernel
 def _deriv(count, deriv, dt, plant, forces, w):
     for _ in range(count):
         deriv(dt, w.y, plant, forces, w, w.k2)
 
 
-@njit
+@kernel
 def _integrate(count, integrate, dt, substeps, plant, forces, w):
     for _ in range(count):
         for i in range(w.y.shape[0]):
@@ -82,7 +107,7 @@ def _integrate(count, integrate, dt, substeps, plant, forces, w):
         integrate(dt, dt / substeps, substeps, plant, forces, w)
 
 
-@njit
+@kernel
 def _log(count, log_row, flat, dt, plant, mstate, w):
     for _ in range(count):
         log_row(flat, 0, dt, plant, mstate, w)
@@ -117,6 +142,7 @@ def profile(name: str = "puma560-fig4", calls: int = 20000, repeat: int = 5,
     work.y_prev[:] = work.y
     dt, sub = run.dt, run.substeps
     flat = log.reshape(log.size)
+    theta_m = np.ones(arm_m.gb.shape[0])  # base parameters: the cost is that of any values
     res = {
         "measure (master)": _cpu(lambda c: _measure(c, ym, nm, arm_m), calls, repeat),
         "measure (slave)": _cpu(lambda c: _measure(c, ys, ns, arm_s), calls, repeat),
@@ -130,10 +156,16 @@ def profile(name: str = "puma560-fig4", calls: int = 20000, repeat: int = 5,
                           repeat),
         "kernel: task kinematics (x, J, xd), master": _cpu(
             lambda c: _kinematics(c, ym, nm, arm_m), calls, repeat),
-        "kernel: forward dynamics, master": _cpu(
+        "kernel: forward dynamics (CRBA, Cholesky), master": _cpu(
             lambda c: _forward_dynamics(c, ym, nm, arm_m), calls, repeat),
-        "kernel: base regressor, master": _cpu(
+        "kernel: forward dynamics (ABA, the loop's), master": _cpu(
+            lambda c: _aba(c, ym, nm, arm_m), calls, repeat),
+        "kernel: base regressor Y_b (formed), master": _cpu(
             lambda c: _base_regressor(c, ym, nm, arm_m), calls, repeat),
+        "kernel: Y_b theta by one RNEA (the loop's), master": _cpu(
+            lambda c: _base_torque(c, ym, nm, theta_m, arm_m), calls, repeat),
+        "kernel: Y_b^T z by one outward pass (the loop's), master": _cpu(
+            lambda c: _base_regressor_t(c, arm_m), calls, repeat),
     }
     simulate(scenario)
     walls = [simulate(scenario).wall_time_s for _ in range(repeat)]

@@ -49,7 +49,8 @@ class NdArm(NamedTuple):
     jdqd : ndarray, shape (d,)
         ``Jdot qd`` of the last measurement.
     Yb : ndarray, shape (n, b)
-        Base regressor of the last model evaluation.
+        Room for a base regressor (its width is ``b``; the model kernels of
+        :mod:`.model` no longer form it).
     tq, qr : ndarray, shape (n,)
         Joint torques and accelerations of the model [N m, rad/s^2].
     gb : ndarray, shape (b,)
@@ -61,6 +62,10 @@ class NdArm(NamedTuple):
     lower, upper : ndarray, shape (n,)
         Joint limits [rad or m] (``-inf``/``inf`` where unlimited): the loop stops a run whose
         joint leaves them.
+    ch_theta : ChainArrays
+        The nominal model with its ``mass``, ``h``, ``ibar`` scratch: the standard
+        parameters of the base parameters the model is evaluated with
+        (:func:`bilateral.robots.chain.base_dynamics.base_torque_into`).
     """
 
     ch: ChainArrays
@@ -92,6 +97,7 @@ class NdArm(NamedTuple):
     qdd: np.ndarray
     lower: np.ndarray
     upper: np.ndarray
+    ch_theta: ChainArrays
 
 
 def make_nd_arm(arms) -> NdArm:
@@ -99,8 +105,9 @@ def make_nd_arm(arms) -> NdArm:
     arrays: one per run and thread)."""
     nom, true = arms.nominal, arms.true
     n, d, b = nom.dof, nom.task_dim, nom.base.count
+    ch_nom = nom.model.arrays()
     return NdArm(
-        ch=true.model.arrays(), ch_nom=nom.model.arrays(), work=make_work(n),
+        ch=true.model.arrays(), ch_nom=ch_nom, work=make_work(n),
         work_nom=make_work(n), task=np.array([nom.task_code], dtype=np.int64),
         q_home=np.array(nom.home, dtype=float), R_home=np.ascontiguousarray(nom.home_pose.rot),
         p_home=np.ascontiguousarray(nom.home_pose.pos),
@@ -110,8 +117,9 @@ def make_nd_arm(arms) -> NdArm:
         tq=np.zeros(n), qr=np.zeros(n), gb=np.zeros(b), sc=np.zeros((8, d)), rot=np.zeros((3, 3)),
         pos=np.zeros(3), tmp=np.zeros((3, 3)), J6=np.zeros((6, n)), a6=np.zeros(6),
         fq=np.zeros(n), qdd=np.zeros(n),
-        lower=np.array(true.model.lower, dtype=float), upper=np.array(true.model.upper,
-                                                                      dtype=float))
+        lower=np.array(true.model.lower, dtype=float),
+        upper=np.array(true.model.upper, dtype=float),
+        ch_theta=ch_nom._replace(mass=np.zeros(n), h=np.zeros((n, 3)), ibar=np.zeros((n, 3, 3))))
 
 
 @kernel

@@ -17,10 +17,10 @@ import bilateral
 from bilateral.compare import with_controller
 from bilateral.controllers.nd import arm, linalg, model
 from bilateral.loop.nd import forces, loop_of, pack_nd, status
-from bilateral.robots.chain import kernels, regressor, tasks
+from bilateral.robots.chain import aba, base_dynamics, kernels, regressor, tasks
 from bilateral.robots.chain.jit import kernel
 
-MODULES = (kernels, tasks, regressor, arm, linalg, model, forces, status)
+MODULES = (kernels, tasks, regressor, aba, base_dynamics, arm, linalg, model, forces, status)
 # the packages whose functions the assembled loop takes without counting; the channels'
 # and the 3-vector operators' kernels are the planar loop's and keep numba's defaults
 OWN = ("bilateral.robots.chain.", "bilateral.controllers.nd.", "bilateral.loop.nd.")
@@ -62,7 +62,9 @@ def test_the_assembled_loop_calls_its_own_kernels_without_the_runtime(name, kind
     names = {d.py_func.__code__.co_name for d in own}
     # the loop, its tick's pieces, both controllers' steps and the chain kernels under them
     assert {"run_nd_loop", "exchange", "integrate_tick", "plant_deriv", "log_row",
-            "measure_into", "forward_dynamics_into", "base_regressor_into"} <= names, names
+            "measure_into", "aba_forward_dynamics_into"} <= names, names
+    if kind == "proposed":  # the model and the adaptation law without forming Y_b
+        assert {"base_torque_into", "base_regressor_t_into"} <= names, names
     assert [d.py_func.__qualname__ for d in own if not _without_runtime(d)] == []
 
 

@@ -30,7 +30,7 @@ def build_nd_model_based(scenario, master, slave) -> NdBuilt:
     theta0 = master.nominal.theta
     mp = master_params(d, bm).pack(
         **_impedance("controllers.master", ms, d),
-        gamma_inv=np.zeros((bm, bm)), lam=np.zeros((d, d)), theta_min=theta0, theta_max=theta0)
+        gamma_inv=np.zeros(bm), lam=np.zeros((d, d)), theta_min=theta0, theta_max=theta0)
     mstate = np.zeros(layouts(d, master.dof, bm, "master")["state"].size)
     mc = constants(d, master.dof, bm, "master")
     mstate[mc["ST_THETA"]:mc["ST_THETA"] + bm] = theta0

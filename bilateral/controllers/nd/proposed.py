@@ -42,7 +42,7 @@ def master_params(d: int, b: int) -> Layout:
         ("B_d", d * d, "target damping B_d [N s/m]"),
         ("K_d", d * d, "target stiffness K_d [N/m]"),
         ("M_d_inv", d * d, "M_d^-1 [1/kg]"),
-        ("gamma_inv", b * b, "Gamma^-1, row-major"),
+        ("gamma_inv", b, "the diagonal of Gamma^-1 (Gamma = gamma I on chain arms)"),
         ("lam", d * d, "lambda of r_m = xd_m + lambda x_m [1/s]"),
         ("theta_min", b, "lower bound of the projection box"),
         ("theta_max", b, "upper bound of the projection box"),
@@ -73,7 +73,7 @@ def _gamma_inv(value, b):
     if g.ndim != 0:
         raise ParameterError(f"controllers.master.gamma: expected one number on a chain arm "
                              f"(Gamma = gamma I over its {b} base parameters), got {value!r}")
-    return np.eye(b) / float(g)
+    return np.full(b, 1.0 / float(g))
 
 
 def build_nd_proposed(scenario, master, slave) -> NdBuilt:
@@ -162,10 +162,7 @@ def nd_master_impedance_step(t, state, inputs, p, dt, out, meas):
         g = arm.gb
         regressor_t_into(arm, r, g)
         for k in range(B):
-            s = 0.0
-            for j in range(B):
-                s += p[P_GAMMA_INV + k * B + j] * g[j]
-            th = theta[k] - dt * s
+            th = theta[k] - dt * (p[P_GAMMA_INV + k] * g[k])  # Gamma^-1 diagonal
             if PROJECTION != 0:
                 lo, hi = p[P_THETA_MIN + k], p[P_THETA_MAX + k]
                 th = lo if th < lo else (hi if th > hi else th)

@@ -93,8 +93,15 @@ def nd_work(dims: Dims, y0, chan) -> NdWork:
         pk_sm=np.zeros(2 * d), pk_ms=np.zeros(3 * d), theta_log=np.zeros(bm + d))
 
 
+def _rebind_key(value):
+    """A bound value as a cache key: numbers and strings by value (two equal offsets are
+    distinct objects above 256, and a freed one's ``id`` can be another's), kernels by
+    identity."""
+    return ("=", value) if isinstance(value, (bool, int, float, str)) else ("id", id(value))
+
+
 def _compile(template, name, options=None, **rebind):
-    key = (name, template, tuple(sorted((k, id(v)) for k, v in rebind.items())))
+    key = (name, template, tuple(sorted((k, _rebind_key(v)) for k, v in rebind.items())))
     func = _CACHE.get(key)
     if func is None:
         # without numba's reference counting, as the chain kernels (robots/chain/jit.py)

@@ -9,12 +9,14 @@ Tolerances:
   (test_oracles.py: float64 recursions agree to 1e-16 .. 1e-13; a 1 ppm modelling error
   shows at ~1e-6).
 - the CRBA path (:func:`~bilateral.robots.chain.kernels.forward_dynamics_into`): 1e-11
-  relative. Both solve ``M qdd = tau - b`` in float64; each carries a rounding error of about
-  ``eps cond(M)`` relative, and ``cond(M)`` of the PUMA's arm-and-wrist mass matrix reaches
-  ~1e3 at random states (its wrist inertias are 1e-3 of the shoulder's), so 2e-13 .. 1e-12
-  is what two correct codes can differ by; 1e-11 fails for any term of the dynamics a
-  path leaves out (gravity, armature, damping, a velocity product: each is O(1) of ``qdd``
-  at these states).
+  relative. This ABA works in base coordinates, where a link's inertia about the base origin
+  carries ``m |p|^2`` on top of its own inertia (the PUMA's fifth link, 0.34 kg at 0.80 m:
+  0.22 kg m^2 over its own 1e-3 kg m^2): two to three digits cancel when the articulated
+  inertias are formed, so the two paths differ by up to 9e-13 relative on the PUMA (measured:
+  8.6e-13; the CRBA path itself agrees with Pinocchio to 5e-15), 2e-13 on the random chains.
+  1e-11 keeps a factor of ten over that and still fails for any term of the dynamics a path
+  leaves out (gravity, armature, damping, a velocity product: each O(1) of ``qdd`` at these
+  states).
 """
 
 from __future__ import annotations

@@ -24,11 +24,15 @@ Armature is a rotor inertia on the joint axis, so it adds to ``D_i`` alone (as i
 ``M_ii`` in the CRBA); damping is the viscous joint force of
 :func:`~bilateral.robots.chain.kernels.forward_dynamics_into`. The same equations as that
 function (CRBA, Cholesky and the RNEA's bias forces, O(n^3)) by other operations, so the two
-agree to rounding (a few 1e-15 relative on the built-in arms), not to the bit. The
+agree to rounding, not to the bit, and this form loses some digits: a link's inertia about
+the base origin carries ``m |p|^2`` on top of its own (the PUMA 560's fifth link: 0.22 kg m^2
+over 1e-3), so the two differ by up to 9e-13 relative on the PUMA (6e-14 on the planar arm),
+where the CRBA path agrees with Pinocchio to 5e-15 (``tests/robots/chain/test_aba.py``). The
 dimension-generic loop steps its plant with this one.
 
 Scratch: ``work.IA`` (n, 6, 6), ``work.pA``, ``work.U``, ``work.cA`` (n, 6), ``work.DA``,
-``work.uA`` (n,), ``work.SA`` (6, n) of a :class:`~.kernels.ChainWork`, and its link frames ``Rw``, ``pw``.
+``work.uA`` (n,), ``work.SA`` (6, n) of a :class:`~.kernels.ChainWork`, and its link frames
+``Rw``, ``pw``.
 """
 
 from __future__ import annotations

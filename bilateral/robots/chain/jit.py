@@ -6,7 +6,7 @@ array taken out of a tuple, passed to a callee or held across a call is an atomi
 and a decrement of the array's counter, and its optimiser removes only some of those pairs.
 The chain kernels take a chain and its scratch as NamedTuples of arrays
 (:class:`~bilateral.robots.chain.kernels.ChainArrays`, twelve arrays;
-:class:`~bilateral.robots.chain.kernels.ChainWork`, twenty), and the loop's kernels an arm
+:class:`~bilateral.robots.chain.kernels.ChainWork`, twenty-seven), and the loop's kernels an arm
 (:class:`~bilateral.controllers.nd.arm.NdArm`, some ninety arrays with its chains): compiled
 with the runtime, the task kinematics of one PUMA 560 (``kinematics_into``) made 132
 increments and 132 decrements per call, and spent about three quarters of its time on them

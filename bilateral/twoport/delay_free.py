@@ -18,7 +18,7 @@ import numpy as np
 
 from ..errors import ParameterError
 from .delayed import DelayedLTI
-from .linearise import IN, N_IN, OUT, port_outputs, rk4_map
+from .linearise import IN, N_IN, OUT, check_wave_delays, port_outputs, rk4_map
 
 
 def delayed_loop(lin, delay_ms: int, delay_sm: int, terminated: bool) -> DelayedLTI:
@@ -50,9 +50,7 @@ def delayed_loop(lin, delay_ms: int, delay_sm: int, terminated: bool) -> Delayed
     if lin.scenario.channel.kind == "wave":
         from .wave_channel import COPY, reduced_decoders
 
-        if delay_ms != delay_sm or delay_ms < 1:
-            raise ParameterError(f"delay_ms, delay_sm: the wave channel has one delay >= 1 "
-                                 f"tick each way, got {delay_ms} and {delay_sm}")
+        check_wave_delays(delay_ms, delay_sm)
         decoders = reduced_decoders(lin.scenario.replace(
             **{"channel.delay": delay_ms * lin.dt}))[:2]
     km, ks = lin.kept_m, lin.kept_s

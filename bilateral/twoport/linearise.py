@@ -335,6 +335,14 @@ def port_outputs(lin: CoreLinearisation, Cz, Cu, iy: int, n: int, terminated: bo
     return C, D, outs, ins
 
 
+def check_wave_delays(delay_ms: int, delay_sm: int) -> None:
+    """Refuse delays [ticks] a wave channel cannot have: one delay >= 1 tick, the same each
+    way."""
+    if delay_ms != delay_sm or delay_ms < 1:
+        raise ParameterError(f"delay_ms, delay_sm: the wave channel has one delay >= 1 "
+                             f"tick each way, got {delay_ms} and {delay_sm}")
+
+
 def assemble(lin: CoreLinearisation, delay_ms: int, delay_sm: int, terminated: bool):
     """The discrete-time model for constant delays of ``delay_ms`` (master to slave) and
     ``delay_sm`` ticks, with the ports open (``terminated=False``: inputs ``f_h``, ``f_e``) or
@@ -355,9 +363,7 @@ def assemble(lin: CoreLinearisation, delay_ms: int, delay_sm: int, terminated: b
     if lin.scenario.channel.kind == "wave":   # scattering, linear (:mod:`.wave_channel`)
         from .wave_channel import wave_decoders
 
-        if delay_ms != delay_sm or delay_ms < 1:
-            raise ParameterError(f"delay_ms, delay_sm: the wave channel has one delay >= 1 "
-                                 f"tick each way, got {delay_ms} and {delay_sm}")
+        check_wave_delays(delay_ms, delay_sm)
         decoders = wave_decoders(lin.scenario.replace(
             **{"channel.delay": delay_ms * lin.dt}))[:2]
     km, ks = lin.kept_m, lin.kept_s

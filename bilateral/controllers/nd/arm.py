@@ -122,7 +122,7 @@ def make_nd_arm(arms) -> NdArm:
         ch_theta=ch_nom._replace(mass=np.zeros(n), h=np.zeros((n, 3)), ibar=np.zeros((n, 3, 3))))
 
 
-@kernel
+@kernel(inline="always")
 def kinematics_into(q, qd, arm):
     """``x``, ``J`` and ``xd = J qd`` of the true arm at ``(q, qd)``, into ``arm``; the link
     frames (and the joint transforms) at ``q`` are computed once, into ``arm.work``, for
@@ -140,7 +140,7 @@ def kinematics_into(q, qd, arm):
         arm.xd[i] = s
 
 
-@kernel
+@kernel(inline="always")
 def measure_into(q, qd, arm):
     """The measurement of a tick: :func:`kinematics_into`, ``Jdot qd`` and the LU factors of
     ``J``; returns the smallest pivot of ``J`` relative to its largest (0 when singular)."""

@@ -10,7 +10,7 @@ from __future__ import annotations
 from ...robots.chain.jit import kernel
 
 
-@kernel
+@kernel(inline="always")
 def lu_factor_into(A, LU, perm):
     """LU factors of the square ``A`` with partial pivoting: ``A[perm] = L U`` (``L`` unit
     lower, stored below the diagonal of ``LU``). Returns ``min |U_ii| / max |U_ii|`` (0 for a
@@ -43,7 +43,7 @@ def lu_factor_into(A, LU, perm):
     return lo / hi if hi > 0.0 else 0.0
 
 
-@kernel
+@kernel(inline="always")
 def lu_solve_into(LU, perm, b, out):
     """``x`` with ``A x = b`` from :func:`lu_factor_into`'s factors, into ``out``."""
     d = LU.shape[0]
@@ -59,7 +59,7 @@ def lu_solve_into(LU, perm, b, out):
         out[i] = s / LU[i, i]
 
 
-@kernel
+@kernel(inline="always")
 def lu_solve_t_into(LU, perm, b, tmp, out):
     """``x`` with ``A^T x = b`` from :func:`lu_factor_into`'s factors, into ``out`` (``tmp``
     scratch of the same length)."""

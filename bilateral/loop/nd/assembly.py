@@ -30,6 +30,7 @@ from . import rk4 as _rk4
 from . import run as _run
 
 _CACHE: dict = {}
+_INLINE = {"inline": "always"}
 
 
 class Dims(NamedTuple):
@@ -102,7 +103,8 @@ def _rebind_key(value):
 
 
 def _compile(template, name, options=None, **rebind):
-    key = (name, template, tuple(sorted((k, _rebind_key(v)) for k, v in rebind.items())))
+    key = (name, template, tuple(sorted((options or {}).items())),
+           tuple(sorted((k, _rebind_key(v)) for k, v in rebind.items())))
     func = _CACHE.get(key)
     if func is None:
         # without numba's reference counting, as the chain kernels (robots/chain/jit.py)
@@ -205,16 +207,17 @@ def compiled_nd_loop(pair, channel, force_parts, dims: Dims, built):
                      nd_operator_force=op, nd_environment_force=env, _arm_qdd=arm_qdd)
     measured = _compile(_run.measured_deriv, f"measured_deriv__{tag}", **k,
                         _arm_qdd=arm_qdd)
-    stages = _compile(_rk4.rk4_stages, f"rk4_stages__{forces_tag}__{tag}", stage_deriv=deriv)
-    integrate = _compile(_run.integrate_tick, f"integrate_tick__{forces_tag}__{tag}",
+    stages = _compile(_rk4.rk4_stages, f"rk4_stages__{forces_tag}__{tag}", _INLINE,
+                      stage_deriv=deriv)
+    integrate = _compile(_run.integrate_tick, f"integrate_tick__{forces_tag}__{tag}", _INLINE,
                          plant_deriv=deriv, measured_deriv=measured, rk4_stages=stages)
     parts_tag = (f"{_ident(pair.name)}__{_ident(channel.name)}__{forces_tag}__{tag}"
                  f"{modes_tag(built)}{_source_tag(pair.master_step, pair.slave_step, channel.send, channel.receive)}")
-    exchange = _compile(_run.exchange, f"exchange__{parts_tag}", **k,
+    exchange = _compile(_run.exchange, f"exchange__{parts_tag}", _INLINE, **k,
                         master_step=master, slave_step=slave, channel_send=channel.send,
                         channel_receive=channel.receive,
                         channel_decode=channel.decoder if is_mapped(channel) else no_decode)
-    log_row = _compile(_run.log_row, f"log_row_nd__{tag}", **k)
+    log_row = _compile(_run.log_row, f"log_row_nd__{tag}", _INLINE, **k)
     # nogil: a batch runs the loop on a pool of threads (bilateral/batch_nd.py); the name
     # says so, since numba's disk cache does not tell a nogil compilation from another
     return _compile(_run.run_nd_loop, f"run_nd_loop_nogil__{parts_tag}", {"nogil": True}, **k,

@@ -32,6 +32,7 @@ from .status import (
 from ..status import STATUS_OK
 from ...channels.registry import no_decode as channel_decode  # noqa: F401  (rebound per channel)
 from .rk4 import rk4_stages  # noqa: F401  (rebound to a copy bound to plant_deriv)
+from .plant_view import plant_view, stage_view
 
 
 def _arm_qdd(q, qd, tau, f, sign, arm, out):
@@ -179,6 +180,7 @@ def run_nd_loop(grid, plant, forces, ctrl, chan, log, span, work):
     op, env = forces
     flat = log.reshape(log.size)
     ncol = log.shape[1]
+    slim, sw = (plant_view(arm_m), plant_view(arm_s)), stage_view(w)  # what the integration reads
     h = dt / substeps
     rows = (span[0] + log_every - 1) // log_every
     next_log = rows * log_every
@@ -209,7 +211,7 @@ def run_nd_loop(grid, plant, forces, ctrl, chan, log, span, work):
             break
         for i in range(y.shape[0]):
             w.y_prev[i] = y[i]
-        integrate_tick(t, h, substeps, plant, forces, w)
+        integrate_tick(t, h, substeps, slim, forces, sw)
         status = check_nd_state(y, NM, arm_m.lower, arm_m.upper, arm_s.lower,
                                 arm_s.upper, max_speed)
         if status != STATUS_OK:

@@ -43,7 +43,7 @@ from .jit import kernel
 from .kernels import REVOLUTE, _cross, link_frames_into
 
 
-@kernel
+@kernel(inline="always")
 def aba_forward_dynamics_into(q, qd, tau, ch, work, out, frames=True):
     """Joint accelerations ``qdd = M^-1 (tau - C qd - g - damping qd)`` by the ABA, (n,).
 

@@ -480,7 +480,7 @@ def link_frames_into(q, ch, work, transforms=True):
                                    + Rw[i - 1, a, 2] * E[i, b, 2])
 
 
-@kernel
+@kernel(inline="always")
 def tool_pose_into(q, ch, work, rot, pos, frames=True):
     """Tool frame in the base frame: rotation ``rot`` (3, 3) and origin ``pos`` (3,) [m].
 
@@ -499,7 +499,7 @@ def tool_pose_into(q, ch, work, rot, pos, frames=True):
                          + R[m, a, 2] * ch.tool_rot[2, b])
 
 
-@kernel
+@kernel(inline="always")
 def jacobian_into(q, ch, work, pos, out, frames=True):
     """Geometric Jacobian of the tool origin, base frame, rows ``(v; w)``, shape (6, n).
 
@@ -524,7 +524,7 @@ def jacobian_into(q, ch, work, pos, out, frames=True):
             out[3, i] = out[4, i] = out[5, i] = 0.0
 
 
-@kernel
+@kernel(inline="always")
 def jdot_qd_into(q, qd, ch, work, out, frames=True):
     """``Jdot qd``, shape (6,): the tool origin's classical acceleration (base frame) and its
     angular acceleration when ``qdd = 0``, so that ``(a; alpha) = J qdd + Jdot qd``."""

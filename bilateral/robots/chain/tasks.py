@@ -40,7 +40,7 @@ TASK_DIMENSIONS = {"position": 3, "planar": 3, "pose": 6, "x": 1}
 _PLANAR_ROWS = (0, 1, 5)
 
 
-@kernel
+@kernel(inline="always")
 def task_jacobian_into(q, ch, task, work, pos, J6, out, frames=True):
     """Task Jacobian, shape (3, n), (6, n) or (1, n); ``J6`` (6, n) receives the geometric
     one (``frames=False``: ``work`` already holds the link frames at ``q``, as for
@@ -59,7 +59,7 @@ def task_jacobian_into(q, ch, task, work, pos, J6, out, frames=True):
                 out[a, i] = J6[a, i]
 
 
-@kernel
+@kernel(inline="always")
 def task_jdot_qd_into(q, qd, ch, task, work, a6, out, frames=True):
     """Task ``Jdot qd``, shape (3,), (6,) or (1,); ``a6`` (6,) receives the full one."""
     jdot_qd_into(q, qd, ch, work, a6, frames)
@@ -74,7 +74,7 @@ def task_jdot_qd_into(q, qd, ch, task, work, a6, out, frames=True):
             out[a] = a6[a]
 
 
-@kernel
+@kernel(inline="always")
 def rotation_log_into(R, out):
     """Rotation vector ``vee(log R)`` [rad] of a rotation matrix, angle in ``[0, pi]``."""
     c = 0.5 * (R[0, 0] + R[1, 1] + R[2, 2] - 1.0)
@@ -112,7 +112,7 @@ def rotation_log_into(R, out):
         out[0], out[1], out[2] = th * u0, th * u1, th * u2
 
 
-@kernel
+@kernel(inline="always")
 def relative_rotation_into(A, B, out):
     """``out = A B^T`` for 3x3 rotations."""
     for a in range(3):
@@ -130,7 +130,7 @@ def orientation_error_into(R, R_d, tmp, out):
     rotation_log_into(tmp, out)
 
 
-@kernel
+@kernel(inline="always")
 def task_position_into(q, q_home, ch, task, R_home, p_home, work, rot, pos, tmp, out,
                        frames=True):
     """Task coordinates relative to the home pose (see the module docstring), (3,), (6,) or

@@ -160,6 +160,17 @@ def joint_transforms_into(q, ch, work):
             ux, uy, uz = ch.axis[i, 0], ch.axis[i, 1], ch.axis[i, 2]
             c, s = math.cos(q[i]), math.sin(q[i])
             t = 1.0 - c
+            if ux == 0.0 and uy == 0.0 and uz == 1.0:
+                # the axis is the joint frame's z (every DH joint): Rj = Rz(q), the terms of
+                # the general form below that are zero left out (the same numbers)
+                j22 = c + t
+                for a in range(3):
+                    pa0, pa1, pa2 = ch.prot[i, a, 0], ch.prot[i, a, 1], ch.prot[i, a, 2]
+                    E[i, 0, a] = pa0 * c + pa1 * s
+                    E[i, 1, a] = pa0 * -s + pa1 * c
+                    E[i, 2, a] = pa2 * j22
+                    r[i, a] = ch.ppos[i, a]
+                continue
             # Rodrigues: Rj = c I + s [u]x + t u u^T ; R = P Rj ; E = R^T
             j00, j01, j02 = c + t * ux * ux, t * ux * uy - s * uz, t * ux * uz + s * uy
             j10, j11, j12 = t * ux * uy + s * uz, c + t * uy * uy, t * uy * uz - s * ux

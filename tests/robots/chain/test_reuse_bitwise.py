@@ -9,15 +9,18 @@ chains (revolute and prismatic joints, random axes, 3 to 8 joints).
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pytest
 
+from bilateral.robots.chain import builtin_arm
 from bilateral.robots.chain import kernels as K
 from bilateral.robots.chain import regressor as R
 from bilateral.robots.chain import tasks as T
 from bilateral.robots.chain.kernels import make_work
 
-from .conftest import ORACLE_LABELS, _oracle, random_states
+from .conftest import BUILTIN, ORACLE_LABELS, _oracle, random_states
 
 
 @pytest.fixture(scope="module", params=ORACLE_LABELS)
@@ -73,3 +76,37 @@ def test_forward_dynamics_on_the_frames_transforms_equals_the_full_path(arm):
         K.link_frames_into(q, ch, w_once)
         assert K.forward_dynamics_into(q, qd, tau, ch, w_once, out2, False)
         _same(out, out2)
+
+
+def _general_joint_rotation(P, u, q):
+    """``E = (P Rj)^T`` by the general Rodrigues form of ``joint_transforms_into``, term by
+    term in its order (pure Python: the reference for the z-axis fast path)."""
+    ux, uy, uz = u
+    c, s = math.cos(q), math.sin(q)
+    t = 1.0 - c
+    j = ((c + t * ux * ux, t * ux * uy - s * uz, t * ux * uz + s * uy),
+         (t * ux * uy + s * uz, c + t * uy * uy, t * uy * uz - s * ux),
+         (t * ux * uz - s * uy, t * uy * uz + s * ux, c + t * uz * uz))
+    E = np.empty((3, 3))
+    for a in range(3):
+        for b in range(3):
+            E[b, a] = P[a, 0] * j[0][b] + P[a, 1] * j[1][b] + P[a, 2] * j[2][b]
+    return E
+
+
+@pytest.mark.parametrize("label", list(BUILTIN))
+def test_z_axis_joint_transform_equals_the_general_form(label):
+    # every built-in robot is DH: each revolute joint turns about its frame's z axis, which
+    # takes the fast path; it must give the general form's numbers (== compares -0.0 and 0.0
+    # as equal: the left-out terms are signed zeros)
+    arm = builtin_arm(label)
+    ch, n = arm.arrays, arm.dof
+    work = make_work(n)
+    checked = 0
+    for q, _, _, _ in random_states(arm, np.random.default_rng(9), 20):
+        K.joint_transforms_into(q, ch, work)
+        for i in range(n):
+            if ch.jtype[i] == K.REVOLUTE and tuple(ch.axis[i]) == (0.0, 0.0, 1.0):
+                _same(work.E[i], _general_joint_rotation(ch.prot[i], ch.axis[i], q[i]))
+                checked += 1
+    assert checked >= 20 * 3

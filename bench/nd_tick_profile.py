@@ -15,6 +15,8 @@ base parameters found by QR among it, left out). The pieces: CPU time per call [
 ``--repeat`` batches, one run. The calling loops are compiled as the tick's kernels are
 (``KERNEL_OPTIONS``, without numba's reference counting), so that a piece's figure is not
 inflated by the counting of the arrays a loop with the runtime would take out of the arms.
+The plant's derivative and the integration are called with the slim views of the arms and
+buffers that the loop passes them (:mod:`bilateral.loop.nd.plant_view`).
 """
 
 from __future__ import annotations
@@ -34,6 +36,7 @@ sys.path.insert(0, str(ROOT))
 from bilateral import load_scenario, simulate  # noqa: E402
 from bilateral.controllers.nd.arm import kinematics_into, measure_into  # noqa: E402
 from bilateral.loop.nd import loop_args, loop_of, pack_nd  # noqa: E402
+from bilateral.loop.nd.plant_view import plant_view, stage_view  # noqa: E402
 from bilateral.robots.chain.aba import aba_forward_dynamics_into  # noqa: E402
 from bilateral.robots.chain.base_dynamics import (  # noqa: E402
     base_regressor_t_into, base_torque_into,
@@ -95,16 +98,18 @@ def _exchange(count, exchange, dt, plant, ctrl, chan, w):
 
 @kernel
 def _deriv(count, deriv, dt, plant, forces, w):
+    slim, sw = (plant_view(plant[0]), plant_view(plant[1])), stage_view(w)  # as the loop
     for _ in range(count):
-        deriv(dt, w.y, plant, forces, w, w.k2)
+        deriv(dt, w.y, slim, forces, sw, w.k2)
 
 
 @kernel
 def _integrate(count, integrate, dt, substeps, plant, forces, w):
+    slim, sw = (plant_view(plant[0]), plant_view(plant[1])), stage_view(w)  # as the loop
     for _ in range(count):
         for i in range(w.y.shape[0]):
             w.y[i] = w.y_prev[i]
-        integrate(dt, dt / substeps, substeps, plant, forces, w)
+        integrate(dt, dt / substeps, substeps, slim, forces, sw)
 
 
 @kernel

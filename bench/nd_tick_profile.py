@@ -16,7 +16,10 @@ base parameters found by QR among it, left out). The pieces: CPU time per call [
 (``KERNEL_OPTIONS``, without numba's reference counting), so that a piece's figure is not
 inflated by the counting of the arrays a loop with the runtime would take out of the arms.
 The plant's derivative and the integration are called with the slim views of the arms and
-buffers that the loop passes them (:mod:`bilateral.loop.nd.plant_view`).
+buffers that the loop passes them (:mod:`bilateral.loop.nd.plant_view`). The tick's chain
+kernels are inlined into their callers (``inline="always"``); two rows call a copy of the task
+kinematics compiled as a function of its own, with a whole ``NdArm`` and with its view, to
+show what a call costs on top of the work.
 """
 
 from __future__ import annotations
@@ -36,7 +39,10 @@ sys.path.insert(0, str(ROOT))
 from bilateral import load_scenario, simulate  # noqa: E402
 from bilateral.controllers.nd.arm import kinematics_into, measure_into  # noqa: E402
 from bilateral.loop.nd import loop_args, loop_of, pack_nd  # noqa: E402
-from bilateral.loop.nd.plant_view import plant_view, stage_view  # noqa: E402
+from bilateral._specialise import respecialise  # noqa: E402
+from bilateral.loop.nd.plant_view import (  # noqa: E402
+    PlantArm, PlantWork, plant_view, stage_view,
+)
 from bilateral.robots.chain.aba import aba_forward_dynamics_into  # noqa: E402
 from bilateral.robots.chain.base_dynamics import (  # noqa: E402
     base_regressor_t_into, base_torque_into,
@@ -56,6 +62,23 @@ def _measure(count, y, n, arm):
 def _kinematics(count, y, n, arm):
     for _ in range(count):
         kinematics_into(y[0:n], y[n:2 * n], arm)
+
+
+# the same kinematics compiled as a function of its own (not inlined into its caller): the
+# cost of a call whose argument is a whole NdArm, or its slim view, on top of the work
+_kinematics_kernel = kernel(respecialise(kinematics_into, "kinematics_into_called"))
+
+
+@kernel
+def _kinematics_called(count, y, n, arm, kin):
+    for _ in range(count):
+        kin(y[0:n], y[n:2 * n], arm)
+
+
+def _python_view(arm) -> PlantArm:
+    """The PlantArm of an NdArm built in Python (what plant_view returns in the loop)."""
+    work = PlantWork(*(getattr(arm.work, f) for f in PlantWork._fields))
+    return PlantArm(arm.ch, work, *(getattr(arm, f) for f in PlantArm._fields[2:]))
 
 
 @kernel
@@ -147,6 +170,7 @@ def profile(name: str = "puma560-fig4", calls: int = 20000, repeat: int = 5,
     work.y_prev[:] = work.y
     dt, sub = run.dt, run.substeps
     flat = log.reshape(log.size)
+    view_m = _python_view(arm_m)
     theta_m = np.ones(arm_m.gb.shape[0])  # base parameters: the cost is that of any values
     res = {
         "measure (master)": _cpu(lambda c: _measure(c, ym, nm, arm_m), calls, repeat),
@@ -161,6 +185,10 @@ def profile(name: str = "puma560-fig4", calls: int = 20000, repeat: int = 5,
                           repeat),
         "kernel: task kinematics (x, J, xd), master": _cpu(
             lambda c: _kinematics(c, ym, nm, arm_m), calls, repeat),
+        "kernel: task kinematics called with the whole NdArm (not inlined), master": _cpu(
+            lambda c: _kinematics_called(c, ym, nm, arm_m, _kinematics_kernel), calls, repeat),
+        "kernel: task kinematics called with its PlantArm view (not inlined), master": _cpu(
+            lambda c: _kinematics_called(c, ym, nm, view_m, _kinematics_kernel), calls, repeat),
         "kernel: forward dynamics (CRBA, Cholesky), master": _cpu(
             lambda c: _forward_dynamics(c, ym, nm, arm_m), calls, repeat),
         "kernel: forward dynamics (ABA, the loop's), master": _cpu(

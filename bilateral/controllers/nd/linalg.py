@@ -43,7 +43,7 @@ def lu_factor_into(A, LU, perm):
     return lo / hi if hi > 0.0 else 0.0
 
 
-@kernel(inline="always")
+@kernel
 def lu_solve_into(LU, perm, b, out):
     """``x`` with ``A x = b`` from :func:`lu_factor_into`'s factors, into ``out``."""
     d = LU.shape[0]
@@ -59,7 +59,7 @@ def lu_solve_into(LU, perm, b, out):
         out[i] = s / LU[i, i]
 
 
-@kernel(inline="always")
+@kernel
 def lu_solve_t_into(LU, perm, b, tmp, out):
     """``x`` with ``A^T x = b`` from :func:`lu_factor_into`'s factors, into ``out`` (``tmp``
     scratch of the same length)."""

@@ -16,7 +16,7 @@ from ...robots.chain.base_dynamics import base_regressor_t_into, base_torque_int
 from .linalg import lu_solve_into, lu_solve_t_into
 
 
-@kernel(inline="always")
+@kernel
 def model_torque_into(q, qd, qdd, theta, arm, out):
     """``Y_b(q, qd, qdd) theta + A qdd + D qd`` [N m] into ``out``; ``arm.work_nom`` keeps
     the state for :func:`regressor_t_into`."""
@@ -26,7 +26,7 @@ def model_torque_into(q, qd, qdd, theta, arm, out):
         out[j] += ch.damping[j] * qd[j]
 
 
-@kernel(inline="always")
+@kernel
 def task_model_wrench_into(q, qd, a, theta, arm, out):
     """The model's task wrench ``Mhat_x a + Chat_x xd + ghat_x`` [N, N m] for the task
     acceleration ``a`` (``J``'s factors and ``Jdot qd`` from the tick's measurement in
@@ -40,7 +40,7 @@ def task_model_wrench_into(q, qd, a, theta, arm, out):
     lu_solve_t_into(arm.LU, arm.perm, arm.tq, sc[7], out)
 
 
-@kernel(inline="always")
+@kernel
 def regressor_t_into(arm, r, out):
     """``Y_x^T r = Y_b^T J^-1 r`` (``Y_b`` at the state of the last model evaluation) into
     ``out``."""

@@ -66,7 +66,7 @@ def base_parameters_into(theta, base_columns, ch_theta):
             B[i, 2, 2] = t
 
 
-@kernel(inline="always")
+@kernel
 def base_torque_into(q, qd, qdd, theta, base_columns, ch_theta, work, out):
     """``Y_b(q, qd, qdd) theta + armature qdd`` [N m or N] into ``out`` (n,), by one RNEA.
 
@@ -79,7 +79,7 @@ def base_torque_into(q, qd, qdd, theta, base_columns, ch_theta, work, out):
     _rnea_core(q, qd, qdd, ch_theta, work, True, out)
 
 
-@kernel(inline="always")
+@kernel
 def base_regressor_t_into(ch, base_columns, work, z, out):
     """``Y_b^T z`` (b,) into ``out`` for ``z`` (n,), ``Y_b`` at the state of the last
     :func:`base_torque_into` on ``work`` (its transforms and forward pass)."""

@@ -10,7 +10,7 @@ from __future__ import annotations
 from ...robots.chain.jit import kernel
 
 
-@kernel
+@kernel(inline="always")
 def lu_factor_into(A, LU, perm):
     """LU factors of the square ``A`` with partial pivoting: ``A[perm] = L U`` (``L`` unit
     lower, stored below the diagonal of ``LU``). Returns ``min |U_ii| / max |U_ii|`` (0 for a

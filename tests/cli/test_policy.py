@@ -29,7 +29,9 @@ DIVERGE = ["--set", "interaction.alpha_s=-10", "--set", "simulation.duration=1.0
 def _short_paper(monkeypatch, diverge=False):
     """Make ``reproduce`` fast: the paper's scenarios cut to 0.5 s, the contact section to
     one pair for 0.5 s and the delay section to one pair (and its stiff position-position
-    case) on two delays for 0.5 s (the policy, not the numbers, is under test); with
+    case) on two delays for 0.5 s over the plain network channel only (the policy, not the
+    numbers, is under test; each passivity layer is a batch kernel of its own to compile,
+    and the whole section runs in tests/channels/test_delay_report.py, a slow check); with
     ``diverge``, paper-fig7 diverges."""
     import functools
 
@@ -43,6 +45,7 @@ def _short_paper(monkeypatch, diverge=False):
     monkeypatch.setattr(delay_report, "delay_section", functools.partial(
         delay_report.delay_section, overrides={"simulation.duration": 0.5},
         kinds=("proposed",), delays=(0.0, 0.01)))
+    monkeypatch.setattr(delay_report, "LAYERS", ("none",))
 
     def load(name, overrides=None):
         sc = real(name, overrides)

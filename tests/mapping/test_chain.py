@@ -22,6 +22,9 @@ def test_an_identity_mapping_through_the_wrapper_is_bit_identical_on_chain_arms(
     assert np.array_equal(bilateral.simulate(base).data, bilateral.simulate(wrapped).data)
 
 
+# slow, as the next: the mapped chain loop is their own (minutes cold on 2 cores); the
+# default suite checks the mapping on the planar loop (tests/mapping/test_planar.py)
+@pytest.mark.slow
 def test_workspace_scale_three_on_the_puma():
     # the proposed slave on the PUMA's wrist centre (gains of paper-fig4, k_g = 2 m/s^2), in
     # free space (alpha_s = 0: no environment force to deflect its impedance): its sliding band
@@ -40,6 +43,7 @@ def test_workspace_scale_three_on_the_puma():
     assert np.array_equal(ref.x_ref, 3.0 * tr.xm)
 
 
+@pytest.mark.slow
 def test_the_chain_master_is_given_the_scaled_force():
     # the proposed master (gravity compensated by its exact model) renders
     # M_dm a_m = f_h - s_f f_e - B_dm xd_m - K_dm (x_m - x_s / s_p), to rounding

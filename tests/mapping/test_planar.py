@@ -32,6 +32,9 @@ def _free(operator, **overrides):
     return bilateral.load_scenario("contact-wall", {**FREE, "operator": operator, **overrides})
 
 
+# slow: the delayed channel through the mapping is a loop that only this check compiles (20 s
+# or more cold); the default suite runs the mapping wrapper in the checks below
+@pytest.mark.slow
 def test_an_identity_mapping_through_the_wrapper_is_bit_identical():
     # a clutch interval after the end of the run composes the channel with the mapping (unit
     # scales, zero origins) without ever engaging it: every number passes through unchanged

@@ -100,9 +100,12 @@ def test_compare_runs_every_pair_on_the_haptic_device_and_arm(tmp_path):
     assert all(r["status"] == "ok" and r["rms_orientation_error"] == "" for r in rows)
 
 
+# the batch tests run puma560-fig4, whose loop the default suite compiles anyway (the chain
+# metrics above): any chain scenario shows the batch's bookkeeping, and each chain loop of its
+# own is a minute of compilation on a cold cache
 def test_a_batch_of_chain_arm_runs_gives_each_runs_own_trace():
-    scenarios = [load_scenario("haptic3-puma560", {"simulation.duration": 0.3,
-                                                   "interaction.alpha_0.amplitude": a})
+    scenarios = [load_scenario("puma560-fig4", {"simulation.duration": 0.3,
+                                                "interaction.alpha_0.amplitude": a})
                  for a in (0.1, 0.2, 0.3)]
     scenarios.insert(1, load_scenario("paper-fig4", {"simulation.duration": 0.3}))
     traces = simulate_batch(scenarios, workers=2)
@@ -116,11 +119,11 @@ def test_a_batch_of_chain_arm_runs_gives_each_runs_own_trace():
 
 def test_bilateral_batch_sweeps_a_chain_arm_scenario(tmp_path):
     out = tmp_path / "b"
-    assert main(["batch", "haptic3-puma560", "paper-fig4", "--sweep",
+    assert main(["batch", "puma560-fig4", "paper-fig4", "--sweep",
                  "simulation.duration=0.2,0.3", "--out", str(out)]) == 0
     rows = list(csv.DictReader((out / "batch.csv").open()))
     assert [(r["scenario"], r["simulation.duration"]) for r in rows] == [
-        ("haptic3-puma560", "0.2"), ("haptic3-puma560", "0.3"), ("paper-fig4", "0.2"),
+        ("puma560-fig4", "0.2"), ("puma560-fig4", "0.3"), ("paper-fig4", "0.2"),
         ("paper-fig4", "0.3")]
     assert all(r["status"] == "ok" for r in rows)
     assert [int(r["steps"]) for r in rows] == [201, 301, 201, 301]

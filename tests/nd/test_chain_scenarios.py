@@ -35,6 +35,9 @@ def test_a_builtin_chain_scenario_runs_from_the_cli(tmp_path, name, d, n_m, n_s)
     assert (out / "position.png").is_file()
 
 
+# slow: the only default-suite user of the haptic3-puma560 loop (a minute or more of
+# compilation on a cold cache); the default suite runs the chain loop on puma560-fig4
+@pytest.mark.slow
 def test_the_haptic_master_drives_the_arm_under_gravity():
     tr = simulate(load_scenario("haptic3-puma560", {"simulation.duration": 3.0}))
     assert tr.status == "ok"

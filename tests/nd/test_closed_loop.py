@@ -16,8 +16,12 @@ EXACT = {"master.mass_error": 0.0, "slave.mass_error": 0.0,
 I6 = np.eye(6)
 
 # a cold numba cache compiles the loop of each combination of parts and dimensions first
-# (minutes on a loaded 2-core machine); warm, each test takes seconds
-pytestmark = pytest.mark.timeout(1200)
+# (minutes on a loaded 2-core machine); warm, each test takes seconds. Slow: the exact models
+# with the adaptation off, and the boundary layer, are two chain loops (mode choices) that
+# only these checks use; the default suite runs the chain loop on puma560-fig4 as it stands
+# (tests/nd/test_chain_compare_batch.py), and these checks on the planar pair
+# (tests/system/test_closed_loop.py)
+pytestmark = [pytest.mark.slow, pytest.mark.timeout(1200)]
 
 
 def _exact(dt, duration, **extra):

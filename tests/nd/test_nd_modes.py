@@ -59,6 +59,10 @@ def test_no_mode_travels_in_the_parameter_arrays():
             layout.offset)
 
 
+# slow: simulates the adaptation-off chain loop, which only the slow checks of
+# tests/nd/test_closed_loop.py share (a minute of compilation on a cold cache); the default
+# suite checks that each choice names its own loop below, without compiling one
+@pytest.mark.slow
 def test_each_choice_is_its_own_loop_and_changes_what_the_step_does():
     paper, off = _puma(), _puma(**{"controllers.master.adaptation": "off"})
     a, b = pack_nd(paper), pack_nd(off)

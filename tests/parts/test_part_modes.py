@@ -166,18 +166,31 @@ def test_the_example_operator_applies_the_wave_of_its_mode(profile, examples):
     assert f"__o_PROFILE{int(profile == 'square')}_" in name  # then the plug-in's source tag
 
 
-def test_the_example_operator_sweeps_its_mode_from_the_cli(tmp_path, capsys, examples):
+def _profile_scenario(tmp_path):
     scenario = tmp_path / "profile.toml"
     scenario.write_text('name = "profile"\n[simulation]\nduration = 0.5\n[operator]\n'
                         'kind = "profile"\n')
-    plugin = ["--plugin", str(PROFILE)]
-    assert main([*plugin, "batch", str(scenario), "--sweep", "operator.profile=sine,square",
-                 "--out", str(tmp_path / "batch")]) == 0
+    return scenario
+
+
+# slow: the sweep compiles a batch kernel per choice that nothing else in the default suite
+# uses (half a minute cold; a warm run was measured compiling them again); the default suite
+# sweeps a pair's mode from the CLI (tests/parts/test_modes.py) and runs each of this
+# operator's choices above
+@pytest.mark.slow
+def test_the_example_operator_sweeps_its_mode_from_the_cli(tmp_path, examples):
+    scenario = _profile_scenario(tmp_path)
+    assert main(["--plugin", str(PROFILE), "batch", str(scenario), "--sweep",
+                 "operator.profile=sine,square", "--out", str(tmp_path / "batch")]) == 0
     lines = (tmp_path / "batch" / "batch.csv").read_text().splitlines()
     assert len(lines) == 3 and "sine" in lines[1] and "square" in lines[2]
-    capsys.readouterr()
-    assert main([*plugin, "run", str(scenario), "--out", str(tmp_path / "r"), "--no-figures",
-                 "--set", "operator.profile=triangle"]) == 2
+
+
+def test_an_unknown_choice_of_the_example_operator_is_one_line_from_the_cli(tmp_path, capsys,
+                                                                            examples):
+    scenario = _profile_scenario(tmp_path)
+    assert main(["--plugin", str(PROFILE), "run", str(scenario), "--out", str(tmp_path / "r"),
+                 "--no-figures", "--set", "operator.profile=triangle"]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "operator.profile" in err[0] and "triangle" in err[0]
 

@@ -54,6 +54,9 @@ def test_midpoint_stays_put(runs):
     assert 1.8 < drift[1e-3] / drift[5e-4] < 2.2
 
 
+# slow: the coupling without compensation is a mode, a loop only this check compiles; the
+# default suite runs position-position with its model (above and in the comparisons)
+@pytest.mark.slow
 def test_uncompensated_coupling_is_passive():
     """With no model (``compensation = "none"``) the PD coupling is passive (Property 2):
     kinetic energy plus coupling-spring energy never grows."""

@@ -112,14 +112,25 @@ def test_the_ideal_channel_keeps_its_columns():
     assert trace.columns == column_names() and trace.data.shape[1] == N_COLUMNS
 
 
-def test_the_same_seed_gives_the_same_bits_and_a_batch_its_own_streams():
+def _seeded(seed):
     over = {**LINK, "simulation.duration": 1.0, "channel.kind": "tdpa"}
-    a = with_controller("paper-fig4", "position-force", overrides={**over, "seed": 3})
-    b = with_controller("paper-fig4", "position-force", overrides={**over, "seed": 4})
+    return with_controller("paper-fig4", "position-force", overrides={**over, "seed": seed})
+
+
+def test_the_same_seed_gives_the_same_bits():
+    a, b = _seeded(3), _seeded(4)
     one, again = simulate(a), simulate(a)
     assert np.array_equal(one.data, again.data)
-    other = simulate(b)
-    assert not np.array_equal(one.data, other.data)
+    assert not np.array_equal(one.data, simulate(b).data)
+
+
+# slow: the batch kernel of position-force over this channel is one only this check compiles
+# (10 s or more cold); the default suite checks a batch's own streams over the network
+# channel (tests/channels/test_network_loop.py)
+@pytest.mark.slow
+def test_a_batch_gives_each_seeded_run_its_own_stream():
+    a, b = _seeded(3), _seeded(4)
+    one, other = simulate(a), simulate(b)
     batch = simulate_batch([a, b, load_scenario("paper-fig4", {"simulation.duration": 1.0})],
                            workers=2)
     assert np.array_equal(batch[0].data, one.data) and np.array_equal(batch[1].data, other.data)

@@ -53,6 +53,10 @@ def test_it_follows_its_intended_motion_in_free_space():
     assert e[settled].max() < 1e-4
 
 
+# slow: the human arm on the contact wall is a loop that only this check compiles (20 s or
+# more cold); the default suite runs the human arm in free space (above) and the wall with
+# the paper's operator (tests/contact/test_environments.py)
+@pytest.mark.slow
 def test_it_feels_the_wall_in_contact():
     # reaching 3 cm through a wall at 5 cm: the slave stops at the wall, the environment force
     # reaches the master's impedance and slows it, so the hand pulls on its spring; in free
@@ -67,6 +71,9 @@ def test_it_feels_the_wall_in_contact():
     assert wall.xm[-1, 0] < free.xm[-1, 0] - 1e-3   # the master is held back
 
 
+# slow: the recorded motion is a mode of its own, a loop only this check compiles; the
+# default suite checks the mode's binding in tests/parts/test_part_modes.py
+@pytest.mark.slow
 def test_a_recorded_path_is_interpolated_and_tracked(tmp_path):
     t = np.linspace(0.0, 2.5, 251)
     p_reach = _params(REACH)

@@ -1,6 +1,7 @@
 """The channel: a constant delay shifts what each side receives by a whole number of ticks."""
 
 import numpy as np
+import pytest
 
 from bilateral import load_scenario, simulate
 
@@ -9,6 +10,10 @@ BASE = {"master.mass_error": 0.0, "slave.mass_error": 0.0, "controllers.master.a
         "simulation.duration": 5.0, "interaction.alpha_s": 0.0}  # free motion: f_e = 0
 
 
+# slow: exact models with the adaptation off and the boundary layer over a delay is a loop
+# that only this check compiles; the default suite runs the delay channel in
+# tests/channels/test_network_loop.py and tests/perf/test_equivalence.py
+@pytest.mark.slow
 def test_slave_tracks_the_delayed_master():
     d = 50  # ticks: 50 ms one way
     tr = simulate(load_scenario("paper-fig4", {**BASE, "channel.kind": "delay",

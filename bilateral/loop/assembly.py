@@ -17,7 +17,6 @@ from __future__ import annotations
 import functools
 import hashlib
 import inspect
-import marshal
 import re
 from pathlib import Path
 from typing import NamedTuple
@@ -25,6 +24,7 @@ from typing import NamedTuple
 from numba import njit
 
 from .._specialise import respecialise
+from ..code_digest import code_digest
 from ..modes import ModeValues, mode_tag
 from ..channels import CHANNELS
 from ..controllers import CONTROLLER_PAIRS
@@ -106,7 +106,7 @@ def _source_tag(*funcs) -> str:
         outside = True
         if path is not None and path.is_file():
             h.update(path.read_bytes())
-        h.update(marshal.dumps(py.__code__))  # nested code objects too, with no addresses
+        h.update(code_digest(py.__code__).encode())  # nested code objects too
     return "_" + h.hexdigest()[:10] if outside else ""
 
 

@@ -16,6 +16,7 @@ SHORT = {"simulation.duration": 2.0}
 
 # compiles a loop of its own (minutes cold on 2 cores); CI runs it with the slow checks
 @pytest.mark.slow
+@pytest.mark.timeout(1200)  # compiles chain loops: ~2 CPU min each from an empty cache
 def test_an_identity_mapping_through_the_wrapper_is_bit_identical_on_chain_arms():
     base = bilateral.load_scenario("haptic3-puma560", SHORT)
     wrapped = base.replace(**{"mapping.clutch": [[50.0, 60.0]]})
@@ -25,6 +26,7 @@ def test_an_identity_mapping_through_the_wrapper_is_bit_identical_on_chain_arms(
 # slow, as the next: the mapped chain loop is their own (minutes cold on 2 cores); the
 # default suite checks the mapping on the planar loop (tests/mapping/test_planar.py)
 @pytest.mark.slow
+@pytest.mark.timeout(1200)  # compiles chain loops: ~2 CPU min each from an empty cache
 def test_workspace_scale_three_on_the_puma():
     # the proposed slave on the PUMA's wrist centre (gains of paper-fig4, k_g = 2 m/s^2), in
     # free space (alpha_s = 0: no environment force to deflect its impedance): its sliding band
@@ -44,6 +46,7 @@ def test_workspace_scale_three_on_the_puma():
 
 
 @pytest.mark.slow
+@pytest.mark.timeout(1200)  # compiles chain loops: ~2 CPU min each from an empty cache
 def test_the_chain_master_is_given_the_scaled_force():
     # the proposed master (gravity compensated by its exact model) renders
     # M_dm a_m = f_h - s_f f_e - B_dm xd_m - K_dm (x_m - x_s / s_p), to rounding
@@ -58,6 +61,7 @@ def test_the_chain_master_is_given_the_scaled_force():
 
 
 @pytest.mark.slow
+@pytest.mark.timeout(1200)  # compiles chain loops: ~2 CPU min each from an empty cache
 def test_the_scaled_builtin_reindexes_with_the_clutch():
     sc = bilateral.load_scenario("haptic3-puma560-scaled")
     tr = bilateral.simulate(sc)
@@ -98,6 +102,7 @@ def test_chain_vectors_of_the_wrong_length_are_named(tmp_path, capsys):
 
 
 @pytest.mark.slow
+@pytest.mark.timeout(1200)  # compiles chain loops: ~2 CPU min each from an empty cache
 @pytest.mark.parametrize("kind", ["proposed", "model-based", "position-position"])
 def test_every_chain_pair_settles_on_the_scaled_reference(kind):
     # the scaled built-in without its clutch, in free space: after the last reach and its
@@ -116,6 +121,7 @@ def test_every_chain_pair_settles_on_the_scaled_reference(kind):
 
 
 @pytest.mark.slow
+@pytest.mark.timeout(1200)  # compiles chain loops: ~2 CPU min each from an empty cache
 def test_the_scaled_builtin_runs_from_the_cli(tmp_path, capsys):
     status = main(["run", "haptic3-puma560-scaled", "--out", str(tmp_path / "r")])
     out = capsys.readouterr().out

@@ -63,6 +63,7 @@ def test_no_mode_travels_in_the_parameter_arrays():
 # tests/nd/test_closed_loop.py share (a minute of compilation on a cold cache); the default
 # suite checks that each choice names its own loop below, without compiling one
 @pytest.mark.slow
+@pytest.mark.timeout(1200)  # compiles chain loops: ~2 CPU min each from an empty cache
 def test_each_choice_is_its_own_loop_and_changes_what_the_step_does():
     paper, off = _puma(), _puma(**{"controllers.master.adaptation": "off"})
     a, b = pack_nd(paper), pack_nd(off)

@@ -29,6 +29,7 @@ def _pair(overrides, scene=None):
 
 # compiles a loop of its own (minutes cold on 2 cores); CI runs it with the slow checks
 @pytest.mark.slow
+@pytest.mark.timeout(1200)  # compiles chain loops: ~2 CPU min each from an empty cache
 def test_without_contact_the_mujoco_slave_is_the_compiled_slave():
     world, compiled = _pair({})
     assert np.abs(compiled["xs"][:, 0]).max() > 0.05  # the slave moves 5 cm and more
@@ -49,6 +50,7 @@ def test_without_contact_the_mujoco_slave_is_the_compiled_slave():
 
 
 @pytest.mark.slow
+@pytest.mark.timeout(1200)  # compiles chain loops: ~2 CPU min each from an empty cache
 def test_with_mujocos_euler_the_gap_is_first_order_in_the_step(tmp_path):
     # the same comparison with the scene's integrator set to MuJoCo's semi-implicit Euler: the
     # gap is Euler's own error, O(h): halving h (16 substeps) halves it (measured 9.7e-6 and

@@ -28,8 +28,12 @@ With ``--baseline DIR`` (a source tree of another commit, e.g. from ``git archiv
 compiled loop of ``DIR`` and of this tree are timed too, in fresh processes alternated round
 by round (each tree with its own warm cache): the before/after figures of one run, medians.
 
-Run: ``.venv/bin/python bench/chain_loop.py [--ticks N] [--baseline DIR]`` (prints a table,
-``--json`` for the numbers).
+``make bench`` (``bench/run_all.py``) runs :func:`main` and writes :func:`section` into
+docs/performance.md: the table and the verdict on the goal (:data:`GOAL_TICKS_PER_S`,
+:data:`GOAL_SPEEDUP`), computed from the run's numbers.
+
+Run: ``.venv/bin/python bench/chain_loop.py [--ticks N] [--baseline DIR]`` (prints the table
+and the verdict; ``--json`` the numbers, ``--markdown`` the page's section).
 """
 
 from __future__ import annotations
@@ -52,6 +56,11 @@ from bilateral.loop.nd import run as _run
 from bilateral.robots.chain import builtin_path
 
 SCENARIO = "puma560-fig4"
+GOAL_TICKS_PER_S = 100_000
+"""The goal for the compiled 6-DOF pair: control ticks per second of CPU time on one core."""
+GOAL_SPEEDUP = 10.0
+"""The goal against each Python-driven loop: the compiled loop this many times faster, CPU
+against CPU."""
 ROOT = Path(__file__).resolve().parent.parent
 
 _CHILD = """
@@ -232,8 +241,10 @@ def mujoco_loop(scenario) -> dict:
 
 def main(ticks: int = 5000, repeat: int = 3, baseline: Path | None = None) -> dict:
     scenario = load_scenario(SCENARIO, {"simulation.duration": ticks * 1e-3})
+    load = os.getloadavg()
     res = {"compiled": compiled(scenario, repeat), "pinocchio": pinocchio_loop(scenario),
            "mujoco": mujoco_loop(scenario)}
+    res["load_average"] = [load[0], os.getloadavg()[0]]  # 1-minute, before and after
     if baseline is not None:
         res["before_after"] = before_after(baseline, ticks, max(3, repeat))
     for key in ("pinocchio", "mujoco"):
@@ -272,6 +283,40 @@ def render(res: dict) -> list[str]:
     return lines
 
 
+def verdict(res: dict) -> str:
+    """Whether the run meets the goals (:data:`GOAL_TICKS_PER_S` and :data:`GOAL_SPEEDUP`
+    against both Python-driven loops, all by CPU time), with the numbers it was judged on."""
+    rate = res["compiled"]["cpu_ticks_per_s"]
+    ratios = [res[k]["compiled_speedup_cpu"] for k in ("pinocchio", "mujoco")]
+    parts = [f"{rate:,.0f} ticks/s against {GOAL_TICKS_PER_S:,}: "
+             f"{'met' if rate >= GOAL_TICKS_PER_S else 'not met'}",
+             f"{ratios[0]:.1f}x and {ratios[1]:.1f}x the Pinocchio- and MuJoCo-driven loops "
+             f"against {GOAL_SPEEDUP:.0f}x: "
+             f"{'met' if min(ratios) >= GOAL_SPEEDUP else 'not met'}"]
+    return f"Goal, by CPU time: {parts[0]}; {parts[1]}."
+
+
+def section(res: dict) -> list[str]:
+    """The section of docs/performance.md that ``make bench`` writes from :func:`main`'s
+    result: what is timed, the table and the verdict."""
+    c, load = res["compiled"], res["load_average"]
+    return ["## Chain arms: the 6-DOF pair", "",
+            f"`bench/chain_loop.py` times `{SCENARIO}` (two PUMA 560 arms, pose task, the "
+            "dimension-generic loop, `docs/chain-loop.md`) three ways in one run: compiled "
+            "(`bilateral.simulate`), and the same closed loop with the plant stepped from "
+            "Python by Pinocchio's `aba` (classical RK4, four calls per arm per tick) and by "
+            "MuJoCo's `mj_step` (its RK4), the measurement and controllers being the compiled "
+            "loop's own tick in both. The Python-driven loops hold the operator's and "
+            "environment's forces over a tick; the compiled loop evaluates them at every RK4 "
+            "stage. Each loop is timed by the wall clock and by its own thread's CPU time; the "
+            f"compiled one by the loop alone, the median of {len(c['cpu_rounds'])} "
+            f"call{'s' if len(c['cpu_rounds']) != 1 else ''} of "
+            f"{c['ticks']:,} ticks. Load average (1 minute) {load[0]:.1f} before and "
+            f"{load[1]:.1f} after.", "", *render(res), "", verdict(res), "",
+            "Where the tick's time goes and what was done about it: `docs/nd-loop-speed.md`; "
+            "earlier measurements: the next section.", ""]
+
+
 if __name__ == "__main__":
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--ticks", type=int, default=5000)
@@ -279,6 +324,13 @@ if __name__ == "__main__":
     ap.add_argument("--baseline", type=Path, default=None,
                     help="source tree of another commit: its compiled loop timed too")
     ap.add_argument("--json", action="store_true")
+    ap.add_argument("--markdown", action="store_true",
+                    help="print the section of docs/performance.md that make bench writes")
     a = ap.parse_args()
     out = main(a.ticks, a.repeat, a.baseline)
-    print(json.dumps(out, indent=2) if a.json else "\n".join(render(out)))
+    if a.json:
+        print(json.dumps(out, indent=2))
+    elif a.markdown:
+        print("\n".join(section(out)))
+    else:
+        print("\n".join([*render(out), "", verdict(out)]))

@@ -24,6 +24,7 @@ ROOT = HERE.parent
 sys.path.insert(0, str(HERE))
 
 import chain_kernels  # noqa: E402
+import chain_loop  # noqa: E402
 from page_sections import carry_over  # noqa: E402
 
 
@@ -119,6 +120,9 @@ def render(r: dict, command: str) -> str:
       f"{_f(st['run_no_figures']['warm_s'])} s "
       f"without figures, {_f(st['run_with_figures']['warm_s'])} s with; cold "
       f"{_f(st['run_no_figures']['cold_s'])} s (targets 2, 4 and 20 s).")
+    if "chain_loop" in r:
+        w(f"- The 6-DOF pair (`puma560-fig4`, \"Chain arms\" below): "
+          f"{chain_loop.verdict(r['chain_loop'])}")
     w("")
     w("## Machine")
     w("")
@@ -330,6 +334,8 @@ def render(r: dict, command: str) -> str:
       "the package, so an edit means a fresh folder: one cold start, never stale code. The "
       "cold start above is that case.")
     w("")
+    if "chain_loop" in r:
+        lines.extend(chain_loop.section(r["chain_loop"]))
     if "chain" in r:
         lines.extend(chain_kernels.render(r["chain"]))
     if "study" in r:  # bench/study_executors.py
@@ -347,6 +353,7 @@ def render(r: dict, command: str) -> str:
     w(".venv/bin/python bench/memory.py         # peak RSS")
     w(".venv/bin/python bench/flops.py          # operations per tick")
     w(".venv/bin/python bench/tuning.py         # tuning time per architecture (JSON)")
+    w(".venv/bin/python bench/chain_loop.py     # the 6-DOF pair's loop, three ways")
     w(".venv/bin/python bench/chain_kernels.py  # serial-arm kernels vs Pinocchio, MuJoCo")
     w(".venv/bin/python bench/study_executors.py  # a study on threads, processes, Dask")
     w("```")
@@ -356,7 +363,7 @@ def render(r: dict, command: str) -> str:
       "each naming its command:")
     w("")
     w("```")
-    w(".venv/bin/python bench/chain_loop.py --ticks 2000 --repeat 3  # the 6-DOF pair's loop")
+    w(".venv/bin/python bench/chain_loop.py --baseline DIR  # the 6-DOF loop of two trees")
     w(".venv/bin/python bench/nd_tick_profile.py  # the 6-DOF tick, piece by piece")
     w(".venv/bin/python bench/channels.py --baseline DIR   # per-tick cost of each channel model")
     w(".venv/bin/python bench/tdpa.py --markdown           # per-tick cost of the tdpa channel")
@@ -401,6 +408,8 @@ def main(argv=None) -> int:
     res["batch"] = batch_scaling.main(quick)
     print("start-up ...", flush=True)
     res["startup"] = startup.measure(1 if args.quick else 3)
+    print("6-DOF pair ...", flush=True)
+    res["chain_loop"] = chain_loop.main(500 if args.quick else 2000, 1 if args.quick else 3)
     print("serial-arm kernels ...", flush=True)
     res["chain"] = chain_kernels.main(quick)
     print("memory ...", flush=True)

@@ -12,7 +12,8 @@ compiled into a fresh, temporary numba cache folder (numba cannot show the code 
 loaded from its cache), so a run takes as long as a cold start. Symbol names, labels, constant
 pool names and assembler directives are dropped: they differ between trees without changing an
 instruction. Printed: the number of instruction lines, the number of calls and the most common
-instructions. A benchmark tool, not a test.
+instructions. numba compiles for the processor it runs on, so compare files made on one
+host. A benchmark tool, not a test.
 """
 
 from __future__ import annotations

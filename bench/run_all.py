@@ -312,7 +312,10 @@ def render(r: dict, command: str) -> str:
       "of the minute. The loop with its modes compiled in, its channel kernel and its packets "
       "built by tuple concatenation gives a file equal to that of the loop before (8,352 "
       "instruction lines, 426 calls); the version with the per-tick exchange kernel had 8,582 "
-      "lines and 483 calls, the 57 extra calls being the reference counts.")
+      "lines and 483 calls, the 57 extra calls being the reference counts. numba compiles for "
+      "the host's processor, so the counts are those of one host (an Intel Xeon guest); on "
+      "an AMD EPYC guest the loop of 215ac67 and that of main on 2026-12-24 both give 8,398 "
+      "lines and 426 calls: compare files made on one host.")
     w("- Work is done once: the sines and cosines of the measured joint angles serve the "
       "measurement, both controllers (each pair's loop calls its steps directly), RK4 stage 1 "
       "and the singularity check; `alpha_0(t)` is evaluated once per distinct stage time; the "
